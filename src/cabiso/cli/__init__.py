@@ -1,0 +1,46 @@
+"""The ``cabiso`` command: a thin layer over the public API.
+
+Each sub-command lives in its own module of this package with two functions,
+``add_parser(subparsers)`` and ``run(args) -> int``; :data:`COMMANDS` lists them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from ..errors import InputError
+
+#: Sub-command modules, in the order ``cabiso --help`` shows them.
+COMMANDS = ["simulate"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from .. import __version__
+    parser = argparse.ArgumentParser(
+        prog="cabiso",
+        description="Seismic and vibration isolation of cabinets on hysteretic isolators.")
+    parser.add_argument("--version", action="version", version=f"cabiso {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMANDS:
+        importlib.import_module(f".{name}", __name__).add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``cabiso`` with ``argv`` (default ``sys.argv[1:]``); returns the exit status.
+
+    Bad input, whether caught by argparse or raised as :class:`InputError`, gives one
+    line on stderr and status 2.
+    """
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.run(args) or 0)
+    except InputError as exc:
+        print(f"cabiso {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("cabiso: interrupted", file=sys.stderr)
+        return 130

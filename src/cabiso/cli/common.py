@@ -1,0 +1,155 @@
+"""What every command shares: the common options, JSON output and the output folder."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..config import load_cabinet
+from ..errors import InputError
+
+
+def add_common(parser, out_help="folder for CSV and PNG files"):
+    """Add ``--config``, ``--json`` and ``--out`` to a sub-command parser."""
+    parser.add_argument("--config", metavar="FILE",
+                        help="cabinet file (TOML); default: the paper's cabinet")
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON object on stdout (messages go to stderr)")
+    parser.add_argument("--out", metavar="DIR", help=out_help)
+
+
+def cabinet_from_args(args):
+    """The cabinet of ``--config`` (the paper's when absent)."""
+    return load_cabinet(args.config)
+
+
+def positive(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    value = finite(text)
+    if value <= 0:
+        raise _arg_error(f"must be > 0, got {text}")
+    return value
+
+
+def non_negative(text: str) -> float:
+    """argparse type: a finite number >= 0."""
+    value = finite(text)
+    if value < 0:
+        raise _arg_error(f"must be >= 0, got {text}")
+    return value
+
+
+def finite(text: str) -> float:
+    """argparse type: a finite number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise _arg_error(f"not a number: {text!r}") from None
+    if not math.isfinite(value):
+        raise _arg_error(f"must be finite, got {text}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """argparse type: a whole number >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise _arg_error(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise _arg_error(f"must be >= 1, got {text}")
+    return value
+
+
+def _arg_error(message):
+    import argparse
+    return argparse.ArgumentTypeError(message)
+
+
+def _jsonable(value):
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return [_jsonable(v) for v in value.tolist()]
+    if isinstance(value, (np.floating, float)):
+        value = float(value)
+        return value if math.isfinite(value) else None
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def to_json(data) -> str:
+    """JSON text for ``data`` (numpy values converted, non-finite numbers as null)."""
+    return json.dumps(_jsonable(data), indent=2)
+
+
+def emit(args, data: dict, human: str) -> None:
+    """Print ``data`` as one JSON object with ``--json``, else the ``human`` summary."""
+    if args.json:
+        sys.stdout.write(to_json(data) + "\n")
+    else:
+        sys.stdout.write(human.rstrip("\n") + "\n")
+
+
+def message(text: str) -> None:
+    """A progress or status line on stderr."""
+    print(text, file=sys.stderr, flush=True)
+
+
+def check_out_dir(path: str | os.PathLike) -> Path:
+    """Fail early (InputError) if ``path`` cannot become an output folder."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{path}: exists and is not a folder")
+    parent = path if path.exists() else path.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not os.access(parent, os.W_OK):
+        raise InputError(f"{path}: cannot write there (permission denied)")
+    return path
+
+
+@contextlib.contextmanager
+def output_dir(path: str | os.PathLike | None):
+    """Yield a staging folder whose files land in ``path`` only if the block succeeds.
+
+    Files are written into a temporary folder beside ``path`` and moved into place at
+    the end, so a failure never leaves half-written output. ``None`` yields ``None``.
+    """
+    if path is None:
+        yield None
+        return
+    target = check_out_dir(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+    try:
+        yield staging
+        target.mkdir(exist_ok=True)
+        for item in sorted(staging.rglob("*")):
+            dest = target / item.relative_to(staging)
+            if item.is_dir():
+                dest.mkdir(exist_ok=True)
+            else:
+                os.replace(item, dest)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+def write_csv(path: Path, columns: dict) -> None:
+    """Write equal-length columns to CSV; the keys are the header (units in the names)."""
+    names = list(columns)
+    data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
+    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.10g")

@@ -1,0 +1,99 @@
+"""GroundMotion: a uniformly sampled ground acceleration with its provenance."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..system import STANDARD_GRAVITY
+
+
+@dataclass(frozen=True)
+class GroundMotion:
+    """A horizontal ground acceleration, piecewise linear between its samples.
+
+    Parameters
+    ----------
+    acceleration : ndarray
+        Ground acceleration samples x_g'' [m/s^2], at ``start_time + k * time_step``.
+    time_step : float
+        Sampling interval [s].
+    start_time : float
+        Time of the first sample [s].
+    event, station, component : str
+        Metadata as read from the file ('' when unknown).
+    units_read : str
+        Units of the values in the source file ('g', 'm/s2', 'cm/s2').
+    source : str
+        Path of the file read ('' for generated motions).
+    format : str
+        Detected file format ('peer-at2', 'esm', 'cosmos-v2', 'text', 'synthetic', ...).
+    history : tuple of str
+        Every processing step applied since reading, in order.
+    """
+
+    acceleration: np.ndarray
+    time_step: float
+    start_time: float = 0.0
+    event: str = ""
+    station: str = ""
+    component: str = ""
+    units_read: str = "m/s2"
+    source: str = ""
+    format: str = ""
+    history: tuple[str, ...] = field(default_factory=tuple)
+
+    def __post_init__(self):
+        acc = np.ascontiguousarray(self.acceleration, dtype=np.float64)
+        if acc.ndim != 1 or acc.size < 2:
+            raise ValueError("a ground motion needs a 1-D array of at least 2 samples")
+        if not np.all(np.isfinite(acc)):
+            raise ValueError("ground acceleration has non-finite samples")
+        if not (np.isfinite(self.time_step) and self.time_step > 0):
+            raise ValueError(f"time step must be > 0 [s], got {self.time_step}")
+        acc.setflags(write=False)
+        object.__setattr__(self, "acceleration", acc)
+
+    @property
+    def npts(self) -> int:
+        """Number of samples [-]."""
+        return self.acceleration.size
+
+    @property
+    def duration(self) -> float:
+        """Duration from the first to the last sample [s]."""
+        return (self.npts - 1) * self.time_step
+
+    @property
+    def time(self) -> np.ndarray:
+        """Sample times [s]."""
+        return self.start_time + self.time_step * np.arange(self.npts)
+
+    @property
+    def pga(self) -> float:
+        """Peak ground acceleration max |x_g''| [m/s^2]."""
+        return float(np.max(np.abs(self.acceleration)))
+
+    @property
+    def pga_g(self) -> float:
+        """Peak ground acceleration in units of standard gravity [g]."""
+        return self.pga / STANDARD_GRAVITY
+
+    def processed(self, step: str, **changes) -> "GroundMotion":
+        """A copy with ``changes`` applied and ``step`` appended to the history."""
+        return replace(self, history=self.history + (step,), **changes)
+
+    def scaled(self, factor: float) -> "GroundMotion":
+        """The motion multiplied by ``factor`` [-], recorded in the history."""
+        return self.processed(f"scale x{factor:g}", acceleration=self.acceleration * factor)
+
+    def describe(self) -> dict:
+        """Metadata and headline values as a JSON-ready dict (units in the keys)."""
+        return {
+            "format": self.format, "source": self.source, "event": self.event,
+            "station": self.station, "component": self.component,
+            "units_read": self.units_read, "dt_s": self.time_step, "npts": self.npts,
+            "duration_s": self.duration, "pga_ms2": self.pga, "pga_g": self.pga_g,
+            "history": list(self.history),
+        }
