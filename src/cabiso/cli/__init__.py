@@ -1,19 +1,25 @@
 """The ``cabiso`` command: a thin layer over the public API.
 
-Each sub-command lives in its own module of this package with two functions,
-``add_parser(subparsers)`` and ``run(args) -> int``; :data:`COMMANDS` lists them.
+Each sub-command lives in its own module of this package with a function
+``add_parser(subparsers)`` that registers it (and sets ``func=run`` as the default);
+every module here except ``common`` is a command, found by :func:`command_modules`.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import pkgutil
 import sys
 
 from ..errors import InputError
 
-#: Sub-command modules, in the order ``cabiso --help`` shows them.
-COMMANDS = ["simulate"]
+
+
+def command_modules() -> list[str]:
+    """Names of the sub-command modules of this package, sorted."""
+    return sorted(m.name for m in pkgutil.iter_modules(__path__)
+                  if m.name != "common" and not m.name.startswith("_"))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -23,7 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Seismic and vibration isolation of cabinets on hysteretic isolators.")
     parser.add_argument("--version", action="version", version=f"cabiso {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name in COMMANDS:
+    for name in command_modules():
         importlib.import_module(f".{name}", __name__).add_parser(sub)
     return parser
 
@@ -37,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.run(args) or 0)
+        return int(args.func(args) or 0)
     except InputError as exc:
         print(f"cabiso {args.command}: error: {exc}", file=sys.stderr)
         return 2
