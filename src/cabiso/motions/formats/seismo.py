@@ -1,0 +1,63 @@
+"""Seismological formats (miniSEED, SAC, K-NET, ...) through obspy, an optional extra.
+
+Install with ``pip install cabiso[seismo]``. The file must hold one trace. K-NET/KiK-net
+samples are multiplied by the file's calibration factor, which gives cm/s^2; for other
+formats the samples are taken as they are and their units must be given (a raw
+miniSEED holds counts: remove the instrument response first).
+
+References
+----------
+Beyreuther M. et al. (2010), ObsPy: A Python Toolbox for Seismology, Seismological
+Research Letters 81(3), 530-533.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ...errors import InputError
+from ..ground_motion import GroundMotion
+from . import _text
+
+_CALIBRATED = {"KNET": "cm/s2"}  # formats whose calibrated samples have known units
+
+
+def sniff(raw: bytes) -> bool:
+    """True for binary content (miniSEED, SAC) or a K-NET ASCII header."""
+    return b"\0" in raw[:4096] or raw.lstrip().startswith(b"Origin Time")
+
+
+def read(path: Path, dt: float | None, units: str | None) -> GroundMotion:
+    """Read a one-trace seismological file with obspy into a :class:`GroundMotion`."""
+    try:
+        import obspy
+    except ImportError:
+        raise InputError(f"{path.name}: looks like a seismological format (miniSEED, SAC, "
+                         "K-NET); reading it needs obspy: pip install cabiso[seismo]") from None
+    try:
+        stream = obspy.read(str(path))
+    except Exception as exc:  # obspy raises many types for unreadable files
+        raise InputError(f"{path.name}: obspy cannot read it ({exc})") from None
+    if len(stream) != 1:
+        raise InputError(f"{path.name}: {len(stream)} traces; cabiso reads one-trace files "
+                         "(split it with obspy first)")
+    trace = stream[0]
+    fmt = str(trace.stats.get("_format", "")).upper()
+    known = _CALIBRATED.get(fmt)
+    if known is not None:
+        found = _text.check_file_units(path, None, known, units) if units else known
+        samples = trace.data.astype(float) * float(trace.stats.calib)
+    elif units is None:
+        raise InputError(f"{path.name}: {fmt or 'this'} file does not state the units of its "
+                         "samples; give units (g, m/s2 or cm/s2)")
+    else:
+        found = units
+        samples = trace.data.astype(float)
+    time_step = _text.check_dt(path, None, float(trace.stats.delta), dt)
+    stats = trace.stats
+    return GroundMotion(np.asarray(samples) * _text.UNIT_TO_MS2[found], time_step,
+                        event="", station=".".join(p for p in (stats.network, stats.station) if p),
+                        component=stats.channel, units_read=found, source=str(path),
+                        format=f"obspy-{fmt.lower()}" if fmt else "obspy")
