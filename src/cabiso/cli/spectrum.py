@@ -1,0 +1,81 @@
+"""``cabiso spectrum FILE``: linear response spectrum of a ground-motion record."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import common
+
+UNITS = ("g", "m/s2", "cm/s2", "mm/s2")
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "spectrum", help="response spectrum (SA, PSA, SD, SV) of a record",
+        description="Linear response spectrum of a ground-acceleration record, exact for "
+                    "piecewise-linear input (Nigam-Jennings); SA is the true absolute "
+                    "acceleration, PSA = omega^2 SD.")
+    p.add_argument("file", metavar="FILE", help="record (AT2, ESM, COSMOS V2, CSV/text, ...)")
+    p.add_argument("--damping", type=common.non_negative, default=0.05,
+                   help="damping ratio [-], 0 <= zeta < 1 (default 0.05)")
+    p.add_argument("--periods", type=common.positive_int, default=200, metavar="N",
+                   help="number of log-spaced periods over 0.02-10 s (default 200)")
+    p.add_argument("--dt", type=common.positive, metavar="S",
+                   help="time step [s] for a one-column text file")
+    p.add_argument("--units", choices=UNITS, help="units of the values in the file")
+    common.add_common(p, out_help="folder for spectrum.csv and spectrum.png")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..analysis.spectra import default_periods, motion_spectrum
+    from ..errors import InputError
+    from ..motions import read_record
+
+    if args.damping >= 1:
+        raise InputError(f"--damping must be < 1, got {args.damping:g}")
+    if args.periods < 2:
+        raise InputError(f"--periods must be >= 2, got {args.periods}")
+    if args.out is not None:
+        common.check_out_dir(args.out)
+    motion = read_record(args.file, dt=args.dt, units=args.units)
+    spectrum = motion_spectrum(motion, default_periods(args.periods), args.damping)
+
+    with common.output_dir(args.out) as out:
+        if out is not None:
+            common.write_csv(out / "spectrum.csv", {
+                "period_s": spectrum.periods_s, "sa_ms2": spectrum.sa_ms2,
+                "psa_ms2": spectrum.psa_ms2, "sd_m": spectrum.sd_m,
+                "sv_ms": spectrum.sv_ms, "psv_ms": spectrum.psv_ms})
+            _plot(out / "spectrum.png", spectrum, motion)
+
+    k = int(np.argmax(spectrum.sa_ms2))
+    data = {"record": motion.describe(), "damping": spectrum.damping,
+            "periods_s": spectrum.periods_s, "sa_ms2": spectrum.sa_ms2,
+            "psa_ms2": spectrum.psa_ms2, "sd_m": spectrum.sd_m, "sv_ms": spectrum.sv_ms,
+            "psv_ms": spectrum.psv_ms, "peak_sa_ms2": spectrum.sa_ms2[k],
+            "peak_sa_period_s": spectrum.periods_s[k]}
+    if args.out is not None:
+        data["out"] = str(args.out)
+    human = (f"{args.file}: PGA {motion.pga_g:.4g} g, {100 * spectrum.damping:g} % damping, "
+             f"{spectrum.periods_s.size} periods {spectrum.periods_s[0]:g}-"
+             f"{spectrum.periods_s[-1]:g} s\n"
+             f"peak SA {spectrum.sa_ms2[k]:.4g} m/s^2 at T = {spectrum.periods_s[k]:.3g} s"
+             + (f"\nwrote {args.out}/spectrum.csv, spectrum.png" if args.out else ""))
+    common.emit(args, data, human)
+    return 0
+
+
+def _plot(path, spectrum, motion):
+    from ..plotting import figure, save
+    from ..plotting.spectra import plot_spectrum
+
+    fig, (ax_a, ax_d) = figure(1, 2, width=10.0, height=4.2)
+    plot_spectrum(ax_a, spectrum, "SA", label="SA (true absolute)")
+    plot_spectrum(ax_a, spectrum, "PSA", label="PSA = omega^2 SD", ls="--")
+    ax_a.legend(fontsize="small")
+    plot_spectrum(ax_d, spectrum, "SD")
+    name = " ".join(x for x in (motion.event, motion.station, motion.component) if x)
+    fig.suptitle(f"{name or motion.source}: {100 * spectrum.damping:g} % damping",
+                 fontsize="medium")
+    save(fig, path)

@@ -1,0 +1,164 @@
+"""``cabiso synth``: spectrum-compatible synthetic accelerograms (EN 1998-1)."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from . import common
+
+GROUNDS = ("A", "B", "C", "D", "E")
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "synth", help="EN 1998-1 spectrum-compatible synthetic accelerograms",
+        description="Synthetic accelerograms matching the EN 1998-1 elastic spectrum "
+                    "(SIMQKE-type stationary process, Jennings envelope, Fourier "
+                    "amplitude matching, baseline correction), checked against the "
+                    "rules of EN 1998-1 3.2.3.1.2.")
+    p.add_argument("--code", choices=("ec8",), default="ec8", help="design code (ec8)")
+    p.add_argument("--type", type=int, choices=(1, 2), default=1, dest="spectrum_type",
+                   help="EN 1998-1 spectrum type (default 1)")
+    p.add_argument("--ground", choices=GROUNDS, type=str.upper, default="B",
+                   help="ground type (default B)")
+    p.add_argument("--ag", type=common.positive, required=True, metavar="G",
+                   help="design ground acceleration on type A ground [g]")
+    p.add_argument("--seed", type=int, help="random seed (default: drawn and reported)")
+    p.add_argument("--count", type=common.positive_int, default=1, metavar="N",
+                   help="number of records, seeds SEED, SEED+1, ... (default 1; the code's "
+                        "rules ask for at least 3)")
+    p.add_argument("--duration", type=common.positive, default=20.0, metavar="S",
+                   help="total duration [s] (default 20)")
+    p.add_argument("--stationary", type=common.positive, default=10.0, metavar="S",
+                   help="stationary part [s], >= 10 (default 10)")
+    p.add_argument("--dt", type=common.positive, default=0.01, metavar="S",
+                   help="time step [s], <= 0.01 (default 0.01)")
+    p.add_argument("--damping", type=common.non_negative, default=0.05,
+                   help="damping ratio of the target spectrum [-] (default 0.05)")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON object on stdout (messages go to stderr)")
+    p.add_argument("--out", metavar="FILE",
+                   help="CSV file t_s,acc_ms2 (with --count N > 1: FILE_1.csv ... FILE_N.csv)")
+    p.add_argument("--plot", metavar="PNG", help="figure of the set's mean spectrum vs target")
+    p.set_defaults(func=run)
+
+
+def _out_paths(out: str, count: int) -> list[Path]:
+    path = Path(out)
+    if count == 1:
+        return [path]
+    return [path.with_name(f"{path.stem}_{k + 1}{path.suffix or '.csv'}") for k in range(count)]
+
+
+def _check_writable(path: Path, what: str) -> None:
+    from ..errors import InputError
+    if path.is_dir():
+        raise InputError(f"{what} {path}: is a folder, give a file name")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"{what} {path}: folder {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise InputError(f"{what} {path}: cannot write there (permission denied)")
+
+
+def _staged(path: Path) -> Path:
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix,
+                               dir=path.parent if str(path.parent) else ".")
+    os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; give the usual mode
+    return Path(tmp)
+
+
+def run(args) -> int:
+    from ..motions.ec8 import EC8Spectrum
+    from ..motions.synthetic import check_ec8_compatibility, synthesize_ec8
+    from ..system import STANDARD_GRAVITY
+
+    ag_ms2 = args.ag * STANDARD_GRAVITY
+    target = EC8Spectrum(args.spectrum_type, args.ground, ag_ms2, args.damping)
+    paths = _out_paths(args.out, args.count) if args.out else []
+    for path in paths:
+        _check_writable(path, "--out")
+    if args.plot:
+        _check_writable(Path(args.plot), "--plot")
+    seed0 = args.seed if args.seed is not None else int(np.random.default_rng().integers(2**31))
+    if seed0 < 0:
+        from ..errors import InputError
+        raise InputError(f"--seed must be >= 0, got {seed0}")
+
+    motions = []
+    for k in range(args.count):
+        common.message(f"synth: record {k + 1}/{args.count}, seed {seed0 + k}")
+        motions.append(synthesize_ec8(
+            args.spectrum_type, args.ground, ag_ms2, damping=args.damping,
+            duration_s=args.duration, stationary_s=args.stationary, dt=args.dt,
+            seed=seed0 + k))
+    check = check_ec8_compatibility(motions, target)
+
+    staged = []
+    try:
+        for path, motion in zip(paths, motions):
+            tmp = _staged(path)
+            staged.append((tmp, path))
+            _write_record(tmp, motion, target, seed=seed0 + len(staged) - 1)
+        if args.plot:
+            tmp = _staged(Path(args.plot))
+            staged.append((tmp, Path(args.plot)))
+            _plot(tmp, motions, target, check["band_s"])
+        for tmp, path in staged:
+            os.replace(tmp, path)
+    finally:
+        for tmp, _ in staged:
+            tmp.unlink(missing_ok=True)
+
+    data = {
+        "target": target.describe(),
+        "records": [{"seed": seed0 + k, "file": str(paths[k]) if paths else None,
+                     "pga_ms2": m.pga, "pga_g": m.pga_g, "duration_s": m.duration,
+                     "dt_s": m.time_step, "npts": m.npts, "history": list(m.history)}
+                    for k, m in enumerate(motions)],
+        "compatibility": check,
+        "plot": args.plot,
+    }
+    rules = ", ".join(f"{name} {'ok' if ok else 'FAILS'}" for name, ok in check["rules"].items())
+    human = "\n".join(
+        [f"{target.label()}: {args.count} record(s), seeds {seed0}..{seed0 + args.count - 1}"]
+        + [f"  seed {seed0 + k}: PGA {m.pga_g:.4g} g, {m.duration:g} s"
+           + (f" -> {paths[k]}" if paths else "") for k, m in enumerate(motions)]
+        + [f"mean/target over {check['band_s'][0]:g}-{check['band_s'][1]:g} s: "
+           f"min {check['min_ratio']:.3f} (T = {check['min_ratio_period_s']:.3g} s), "
+           f"max {check['max_ratio']:.3f}",
+           f"EN 1998-1 3.2.3.1.2: {rules}; {'PASS' if check['pass'] else 'FAIL'}"])
+    common.emit(args, data, human)
+    return 0
+
+
+def _write_record(path: Path, motion, target, seed: int) -> None:
+    """Two-column CSV t_s,acc_ms2 with a '#' line naming the target and the seed."""
+    info = target.describe()
+    header = (f"cabiso synth: code EN 1998-1, type {info['spectrum_type']}, ground "
+              f"{info['ground']}, ag {info['ag_g']:.6g} g, damping {target.damping:g}, "
+              f"seed {seed}, dt {motion.time_step:g} s, duration {motion.duration:g} s")
+    with open(path, "w") as f:
+        f.write(f"# {header}\nt_s,acc_ms2\n")
+        np.savetxt(f, np.column_stack([motion.time, motion.acceleration]), delimiter=",",
+                   fmt="%.10g")
+
+
+def _plot(path, motions, target, band_s):
+    from ..analysis.spectra import default_periods, motion_spectrum
+    from ..plotting import figure, save
+    from ..plotting.spectra import plot_set_against_target
+
+    periods = default_periods()
+    spectra = [motion_spectrum(m, periods, target.damping) for m in motions]
+    fig, ax = figure()
+    plot_set_against_target(ax, spectra, target, band_s,
+                            title=f"{len(motions)} synthetic records vs EN 1998-1 target")
+    save(fig, path)
