@@ -25,6 +25,9 @@ from ...errors import InputError
 from ..ground_motion import GroundMotion
 from . import _text, cosmos, esm, peer, seismo, text
 
+#: Units a record's values may be given in (``units=``).
+UNITS = tuple(_text.UNIT_TO_MS2)
+
 #: Text formats in the order they are tried; ``text`` is the fallback.
 _TEXT_FORMATS = (("cosmos-v2", cosmos), ("esm", esm), ("peer-at2", peer))
 
@@ -88,4 +91,4 @@ def read_record(path: str | os.PathLike, *, dt: float | None = None,
     return module.read(path, lines, dt, units)
 
 
-__all__ = ["detect_format", "read_record"]
+__all__ = ["UNITS", "detect_format", "read_record"]
