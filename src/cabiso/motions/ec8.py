@@ -119,7 +119,7 @@ class EC8Spectrum:
             raise ValueError("periods must be finite and >= 0 [s]")
         tb, tc, td = self.corner_periods_s
         plateau = self.ag_ms2 * self.soil_factor * 2.5 * self.eta
-        tt = np.maximum(t, 1e-300)
+        tt = np.maximum(t, tc)  # divisor of the branches beyond T_C only
         se = np.where(
             t <= tb, self.ag_ms2 * self.soil_factor * (1.0 + t / tb * (2.5 * self.eta - 1.0)),
             np.where(t <= tc, plateau,

@@ -1,0 +1,89 @@
+"""Spectrum-compatible synthetic motions and the EN 1998-1 3.2.3.1.2 check."""
+
+import dataclasses
+import time
+
+import numpy as np
+import pytest
+
+from cabiso.analysis.spectra import response_spectrum
+from cabiso.errors import InputError
+from cabiso.motions.ec8 import EC8Spectrum
+from cabiso.motions.synthetic import (_final_velocity_displacement, check_ec8_compatibility,
+                                      envelope, stationary_duration, synthesize_ec8)
+
+G = 9.80665
+AG = 0.32 * G
+
+
+@pytest.fixture(scope="module")
+def ec8_set():
+    start = time.perf_counter()
+    motions = [synthesize_ec8(1, "B", AG, seed=s) for s in (1, 2, 3)]
+    return motions, (time.perf_counter() - start) / 3
+
+
+def test_set_meets_ec8_rules(ec8_set):
+    motions, _ = ec8_set
+    report = check_ec8_compatibility(motions, EC8Spectrum(1, "B", AG))
+    assert report["band_s"] == [0.15, 2.0]
+    assert report["min_ratio"] >= 0.9
+    assert report["max_ratio"] < 1.3
+    assert report["mean_pga_ms2"] >= AG * 1.2
+    assert all(report["rules"].values()) and report["pass"]
+    assert [r["stationary_basis"] for r in report["records"]] == ["envelope"] * 3
+
+
+def test_each_record_near_target_in_band(ec8_set):
+    motions, _ = ec8_set
+    target = EC8Spectrum(1, "B", AG)
+    periods = np.geomspace(0.15, 2.0, 50)
+    for m in motions:
+        ratio = response_spectrum(m.acceleration, m.time_step, periods).sa_ms2 / target.sa(periods)
+        assert 0.8 < ratio.min() and ratio.max() < 1.25
+
+
+def test_reproducible_and_seed_dependent(ec8_set):
+    motions, _ = ec8_set
+    again = synthesize_ec8(1, "B", AG, seed=1)
+    np.testing.assert_array_equal(again.acceleration, motions[0].acceleration)
+    assert not np.allclose(motions[0].acceleration, motions[1].acceleration)
+    assert "seed=1" in motions[0].history[0] and "seed=2" in motions[1].history[0]
+
+
+def test_record_properties(ec8_set):
+    motions, seconds = ec8_set
+    for m in motions:
+        assert m.format == "synthetic" and m.time_step == 0.01
+        assert m.duration == pytest.approx(20.0)
+        assert stationary_duration(m) == 10.0
+        assert m.pga >= AG * 1.2 * (1 - 1e-12)
+        v_end, d_end = _final_velocity_displacement(m.acceleration, m.time_step)
+        assert abs(v_end) < 1e-9 and abs(d_end) < 1e-9  # baseline corrected (m/s, m)
+        # the envelope: quiet start, flat 2-12 s, 5 % at the end
+        rms = lambda a, b: np.sqrt(np.mean(m.acceleration[int(a / 0.01):int(b / 0.01)] ** 2))
+        assert rms(0, 0.5) < 0.1 * rms(2, 12) and rms(19, 20) < 0.15 * rms(2, 12)
+        assert 0.7 < rms(2, 7) / rms(7, 12) < 1.4
+    assert seconds < 1.0
+
+
+def test_envelope_shape():
+    e = envelope([0.0, 1.0, 2.0, 7.0, 12.0, 20.0], 2.0, 10.0, 20.0)
+    np.testing.assert_allclose(e, [0.0, 0.25, 1.0, 1.0, 1.0, 0.05])
+
+
+def test_check_flags_a_short_set_and_proxy_duration():
+    target = EC8Spectrum(1, "B", AG)
+    one = synthesize_ec8(1, "B", AG, seed=4)
+    report = check_ec8_compatibility([one], target)
+    assert report["rules"]["at_least_3_records"] is False and report["pass"] is False
+    plain = dataclasses.replace(one, history=())
+    rec = check_ec8_compatibility([plain], target)["records"][0]
+    assert rec["stationary_basis"] == "arias 5-95 %" and 8.0 < rec["stationary_s"] < 16.0
+
+
+@pytest.mark.parametrize("kwargs", [{"stationary_s": 8.0}, {"duration_s": 11.0},
+                                    {"dt": 0.02}, {"seed": -1}])
+def test_bad_parameters(kwargs):
+    with pytest.raises(InputError):
+        synthesize_ec8(1, "B", AG, **kwargs)
