@@ -208,17 +208,20 @@ def _search_rho(prob) -> float:
 
 def _result(prob, model, law, law_of, theta, steps, coef, resid):
     names = list(LINEAR if prob.has_fr else LINEAR[:4])
-    values = dict(zip(names, coef))
+    values = {k: float(v) for k, v in zip(names, coef)}
     values.setdefault("fr", 0.0)
     # Jacobian of the model force: linear columns, and kw dw/dtheta by central differences
     phi = prob.design(law)
     kw = values["kw"]
     extra = []
+    lower = [0.0] if model == "wrs-btu" else _BW_BOUNDS[0]
+    upper = [math.inf] if model == "wrs-btu" else _BW_BOUNDS[1]
     for j, h in enumerate(steps):
+        # central differences, one-sided at a bound of the search box
         up, down = np.array(theta, float), np.array(theta, float)
-        up[j] += h
-        down[j] -= h
-        extra.append(kw * (prob.w(law_of(up)) - prob.w(law_of(down))) / (2 * h))
+        up[j] = min(theta[j] + h, upper[j])
+        down[j] = max(theta[j] - h, lower[j])
+        extra.append(kw * (prob.w(law_of(up)) - prob.w(law_of(down))) / (up[j] - down[j]))
     jac = np.column_stack([phi] + extra)
     theta_names = ["rho"] if model == "wrs-btu" else ["log_a", "b", "bw_n"]
     all_names = names + theta_names

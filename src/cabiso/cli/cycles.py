@@ -1,0 +1,56 @@
+"""``cabiso cycles``: the simulated characterisation test (imposed sinusoidal deformation)."""
+
+from __future__ import annotations
+
+from ..analysis.cycles import cycle_metrics
+from ..characterisation import characterisation_test
+from ..plotting import save
+from ..plotting.characterisation import plot_loop
+from .common import (add_common, cabinet_from_args, emit, non_negative, output_dir,
+                     positive, positive_int, write_csv)
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "cycles", help="force-displacement cycles of the imposed-deformation test",
+        description="Simulate the characterisation test x = A sin(2 pi f t) at constant "
+                    "vertical load (Figs. 11-14) and report the last cycle's metrics.")
+    p.add_argument("--amplitude", type=positive, required=True, metavar="M",
+                   help="imposed amplitude A [m]")
+    p.add_argument("--frequency", type=positive, required=True, metavar="HZ",
+                   help="imposed frequency f [Hz]")
+    p.add_argument("--normal-load", type=non_negative, default=1220.0, metavar="N",
+                   help="vertical load N [N] (default 1220)")
+    p.add_argument("--no-contact", action="store_true",
+                   help="BTU not in contact (no rolling friction)")
+    p.add_argument("--cycles", type=positive_int, default=3, help="whole cycles (default 3)")
+    add_common(p)
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    isolator = cabinet_from_args(args).isolator
+    res = characterisation_test(isolator, args.amplitude, args.frequency, args.normal_load,
+                                contact=not args.no_contact, cycles=args.cycles)
+    last = res.cycle(-1)
+    m = cycle_metrics(res.x_m, res.force_n, last.start, last.stop - 1)
+    data = {"amplitude_m": res.amplitude_m, "frequency_hz": res.frequency_hz,
+            "normal_load_n": res.normal_load_n, "contact": res.contact,
+            "cycle": args.cycles, **{k: v for k, v in m.as_dict().items()
+                                     if k not in ("start", "stop")}}
+    with output_dir(args.out) as out:
+        if out is not None:
+            cols = {"t_s": res.t_s, "x_m": res.x_m, "v_ms": res.v_ms, "w": res.w,
+                    "force_n": res.force_n}
+            cols.update({f"{k}_n": v for k, v in res.components_n.items()})
+            write_csv(out / "cycles.csv", cols)
+            ax = plot_loop(res.x_m, res.force_n)
+            ax.set_title(f"A = {res.amplitude_m * 1e3:g} mm, f = {res.frequency_hz:g} Hz, "
+                         f"{'contact' if res.contact else 'no contact'}")
+            save(ax.figure, out / "cycles.png")
+    emit(args, data,
+         f"last cycle: peak force {m.peak_force_n:.3f} N, loop energy {m.loop_energy_j:.4f} J, "
+         f"k_eff {m.k_eff_n_per_m:.1f} N/m, beta_eff {m.beta_eff:.4f}\n"
+         f"F+ {m.f_plus_n:.3f} N at d+ {m.d_plus_m:.4f} m, "
+         f"F- {m.f_minus_n:.3f} N at d- {m.d_minus_m:.4f} m")
+    return 0

@@ -1,0 +1,62 @@
+"""``cabiso identify``: fit the isolator model to rig tests; write a cabinet file."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from ..analysis.cycles import cycle_table
+from ..config import cabinet_to_toml
+from ..identify import MODELS, identify
+from ..plotting import figure, save
+from ..plotting.characterisation import plot_fit, plot_metrics_vs_amplitude, plot_residuals
+from .common import (add_common, cabinet_from_args, emit, message, non_negative, output_dir,
+                     positive_int)
+from .rig import reduce_file, test_row
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "identify", help="identify the isolator model from rig tests",
+        description="Separable least-squares fit of the WRS-BTU model (Eq. 2-4) or of the "
+                    "classic Bouc-Wen law to one or more rig CSV files, jointly.")
+    p.add_argument("files", nargs="+", metavar="FILE.csv", help="rig test files")
+    p.add_argument("--model", default="wrs-btu", help=f"one of {', '.join(MODELS)}")
+    p.add_argument("--slide-mass", type=non_negative, metavar="KG",
+                   help="slide mass m_s [kg] (overrides the file headers)")
+    p.add_argument("--friction", type=non_negative, metavar="F",
+                   help="slide BTU friction f_s [-] (overrides the file headers)")
+    p.add_argument("--slide-btus", type=positive_int, metavar="N",
+                   help="number of slide BTUs (overrides the file headers)")
+    add_common(p, out_help="folder for isolator.toml and the figures")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    cabinet = cabinet_from_args(args)
+    if args.model not in MODELS:
+        from ..errors import InputError
+        raise InputError(f"--model: unknown model {args.model!r} (choose {', '.join(MODELS)})")
+    tests = [reduce_file(path, args) for path in args.files]
+    message(f"identify: {len(tests)} test(s), model {args.model}")
+    fit = identify(tests, args.model)
+    data = fit.as_dict()
+    with output_dir(args.out) as out:
+        if out is not None:
+            (out / "isolator.toml").write_text(
+                cabinet_to_toml(replace(cabinet, isolator=fit.isolator)), encoding="utf-8")
+            for k, (test, tf) in enumerate(zip(tests, fit.tests)):
+                r = test.fit_range
+                fig, (ax1, ax2) = figure(1, 2, width=11.0)
+                name = f"{test.amplitude_m * 1e3:g} mm, {test.frequency_hz:g} Hz, " \
+                       f"{'contact' if test.contact else 'no contact'}"
+                plot_fit(test.x_m[r], test.force_n[r], tf.model_force_n, ax1, title=name)
+                plot_residuals(test.t_s[r], tf.residual_n, ax2, title=f"NRMSE {tf.nrmse:.4f}")
+                save(fig, out / f"fit_{k:02d}.png")
+            table = cycle_table([test_row(t, t.steady) for t in tests])
+            ax_k, _ = plot_metrics_vs_amplitude(table)
+            save(ax_k.figure, out / "metrics_vs_amplitude.png")
+    p = fit.parameters
+    lines = [f"model {fit.model}: " + ", ".join(f"{k} = {v:.6g}" for k, v in p.items())]
+    lines += [f"  {t.source}: NRMSE {t.nrmse:.4f}" for t in fit.tests]
+    emit(args, data, "\n".join(lines))
+    return 0

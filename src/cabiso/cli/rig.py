@@ -1,0 +1,104 @@
+"""``cabiso rig``: the characterisation rig: ``synth`` a test, ``reduce`` a test file (Eq. 1)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..analysis.cycles import cycle_table
+from ..errors import InputError
+from ..rig import (DEFAULT_SLIDE_FRICTION, DEFAULT_SLIDE_MASS_KG, read_rig_csv,
+                   reduce_rig_test, synthesize_rig_test, write_rig_csv)
+from .common import (add_common, cabinet_from_args, check_out_dir, emit, message,
+                     non_negative, output_dir, positive, positive_int, to_json, write_csv)
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser("rig", help="characterisation rig: synthesize or reduce a test",
+                              description="The characterisation rig of Sec. II (Eq. 1).")
+    sub = p.add_subparsers(dest="rig_command", metavar="ACTION", required=True)
+
+    s = sub.add_parser("synth", help="simulate a rig test and write its raw-channel CSV")
+    s.add_argument("--amplitude", type=positive, required=True, metavar="M",
+                   help="imposed amplitude A [m]")
+    s.add_argument("--frequency", type=positive, required=True, metavar="HZ",
+                   help="imposed frequency f [Hz]")
+    s.add_argument("--normal-load", type=non_negative, default=1220.0, metavar="N",
+                   help="vertical load N [N] (default 1220)")
+    s.add_argument("--no-contact", action="store_true", help="isolator BTU not in contact")
+    s.add_argument("--cycles", type=positive_int, default=3, help="whole cycles (default 3)")
+    s.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
+    s.add_argument("--no-noise", action="store_true", help="exact channels, no sensor noise")
+    s.add_argument("--slide-mass", type=non_negative, default=DEFAULT_SLIDE_MASS_KG,
+                   metavar="KG", help=f"slide mass m_s [kg] (default {DEFAULT_SLIDE_MASS_KG})")
+    s.add_argument("--friction", type=non_negative, default=DEFAULT_SLIDE_FRICTION,
+                   metavar="F", help=f"slide BTU friction f_s [-] (default {DEFAULT_SLIDE_FRICTION})")
+    s.add_argument("--config", metavar="FILE", help="cabinet file (TOML); its [isolator] is tested")
+    s.add_argument("--out", metavar="FILE.csv", required=True, help="rig CSV to write")
+    s.set_defaults(func=run_synth, json=False)
+
+    r = sub.add_parser("reduce", help="reduce a rig CSV to isolator force cycles (Eq. 1)")
+    r.add_argument("file", metavar="FILE.csv", help="rig test file")
+    r.add_argument("--slide-mass", type=non_negative, metavar="KG",
+                   help="slide mass m_s [kg] (overrides the file header)")
+    r.add_argument("--friction", type=non_negative, metavar="F",
+                   help="slide BTU friction f_s [-] (overrides the file header)")
+    r.add_argument("--slide-btus", type=positive_int, metavar="N",
+                   help="number of slide BTUs (overrides the file header; default 4)")
+    add_common(r, out_help="folder for the reduced CSV and the cycle table (CSV, JSON)")
+    r.set_defaults(func=run_reduce)
+
+
+def run_synth(args) -> int:
+    isolator = cabinet_from_args(args).isolator
+    target = Path(args.out)
+    if target.is_dir():
+        raise InputError(f"{target}: is a folder, expected a CSV file name")
+    check_out_dir(target.parent if str(target.parent) else ".")
+    rec = synthesize_rig_test(isolator, args.amplitude, args.frequency, args.normal_load,
+                              contact=not args.no_contact, cycles=args.cycles,
+                              slide_mass_kg=args.slide_mass, slide_friction=args.friction,
+                              seed=args.seed, noise=not args.no_noise)
+    tmp = target.with_name(f".{target.name}.tmp")
+    try:
+        write_rig_csv(tmp, rec)
+        tmp.replace(target)
+    finally:
+        tmp.unlink(missing_ok=True)
+    message(f"wrote {target} ({rec.t_s.size} samples)")
+    return 0
+
+
+def reduce_file(path, args):
+    """Read and reduce one rig file with the command-line overrides of ``args``."""
+    return reduce_rig_test(read_rig_csv(path), slide_mass_kg=args.slide_mass,
+                           slide_friction=args.friction, slide_btus=args.slide_btus)
+
+
+def test_row(test, metrics):
+    """One row of the cycle table: the test conditions and the metrics of a cycle."""
+    return {"file": test.source, "amplitude_m": test.amplitude_m,
+            "frequency_hz": test.frequency_hz, "normal_load_n": test.normal_load_n,
+            "contact": test.contact, **metrics.as_dict()}
+
+
+def run_reduce(args) -> int:
+    test = reduce_file(args.file, args)
+    rows = [{"cycle": k, **test_row(test, m)} for k, m in enumerate(test.metrics)]
+    data = {"file": test.source, "constants": test.constants,
+            "normal_load_n": test.normal_load_n, "cycles": rows,
+            "steady": rows[-1]}
+    with output_dir(args.out) as out:
+        if out is not None:
+            write_csv(out / "reduced.csv", {"t_s": test.t_s, "x_m": test.x_m,
+                                            "v_ms": test.v_ms, "a_ms2": test.a_ms2,
+                                            "direction": test.direction,
+                                            "force_n": test.force_n})
+            table = cycle_table([{k: v for k, v in row.items() if k != "file"}
+                                 for row in rows])
+            write_csv(out / "cycles.csv", table)
+            (out / "cycles.json").write_text(to_json(data) + "\n", encoding="utf-8")
+    m = test.steady
+    emit(args, data, f"{test.source}: {len(rows)} whole cycles; last: k_eff "
+                     f"{m.k_eff_n_per_m:.1f} N/m, beta_eff {m.beta_eff:.4f}, "
+                     f"E {m.loop_energy_j:.4f} J, peak {m.peak_force_n:.2f} N")
+    return 0

@@ -1,0 +1,80 @@
+"""Figures of the isolator characterisation (Figs. 11-14 of the paper).
+
+Each function draws on an Axes it is given (or a new figure) and returns the Axes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import figure
+
+
+def _axes(ax):
+    return ax if ax is not None else figure()[1]
+
+
+def plot_loop(x_m, force_n, ax=None, label=None, **style):
+    """Force [N] against displacement [m] (one or more cycles)."""
+    ax = _axes(ax)
+    ax.plot(np.asarray(x_m) * 1e3, force_n, label=label, **style)
+    ax.set_xlabel("displacement d [mm]")
+    ax.set_ylabel("isolator force F [N]")
+    ax.grid(True, alpha=0.3)
+    if label:
+        ax.legend()
+    return ax
+
+
+def plot_fit(x_m, measured_n, model_n, ax=None, title=None):
+    """Model against measurement, force vs displacement (Figs. 13-14 style)."""
+    ax = _axes(ax)
+    plot_loop(x_m, measured_n, ax, label="measured (reduced)", color="0.5", lw=0.8)
+    plot_loop(x_m, model_n, ax, label="model", color="C3", lw=1.2)
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def plot_residuals(t_s, residual_n, ax=None, title=None):
+    """Residual measured - model [N] against time [s]."""
+    ax = _axes(ax)
+    ax.plot(t_s, residual_n, lw=0.6)
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("residual [N]")
+    ax.grid(True, alpha=0.3)
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def plot_metrics_vs_amplitude(table: dict, ax_k=None, ax_beta=None):
+    """k_eff [N/m] and beta_eff [-] against amplitude, one line per (frequency, contact).
+
+    ``table`` has the columns ``amplitude_m``, ``frequency_hz``, ``contact``,
+    ``k_eff_n_per_m`` and ``beta_eff`` (see :func:`cabiso.analysis.cycles.cycle_table`).
+    """
+    if ax_k is None or ax_beta is None:
+        _, (ax_k, ax_beta) = figure(1, 2, width=10.0)
+    amp = np.asarray(table["amplitude_m"], float)
+    freq = np.asarray(table["frequency_hz"], float)
+    contact = np.asarray(table["contact"], bool)
+    for f in sorted(set(freq)):
+        for c in (True, False):
+            sel = (freq == f) & (contact == c)
+            if not sel.any():
+                continue
+            order = np.argsort(amp[sel])
+            label = f"{f:g} Hz, {'contact' if c else 'no contact'}"
+            style = "-o" if c else "--s"
+            ax_k.plot(amp[sel][order] * 1e3, np.asarray(table["k_eff_n_per_m"])[sel][order],
+                      style, label=label)
+            ax_beta.plot(amp[sel][order] * 1e3, np.asarray(table["beta_eff"])[sel][order],
+                         style, label=label)
+    ax_k.set_ylabel("k_eff [N/m]")
+    ax_beta.set_ylabel("beta_eff [-]")
+    for ax in (ax_k, ax_beta):
+        ax.set_xlabel("amplitude A [mm]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small")
+    return ax_k, ax_beta
