@@ -6,10 +6,10 @@ import numpy as np
 
 from . import common
 
-UNITS = ("g", "m/s2", "cm/s2", "mm/s2")
-
 
 def add_parser(subparsers):
+    from ..motions.formats import UNITS
+
     p = subparsers.add_parser(
         "spectrum", help="response spectrum (SA, PSA, SD, SV) of a record",
         description="Linear response spectrum of a ground-acceleration record, exact for "

@@ -94,11 +94,11 @@ def run(args) -> int:
 
     motions = []
     for k in range(args.count):
-        common.message(f"synth: record {k + 1}/{args.count}, seed {seed0 + k}")
         motions.append(synthesize_ec8(
             args.spectrum_type, args.ground, ag_ms2, damping=args.damping,
             duration_s=args.duration, stationary_s=args.stationary, dt=args.dt,
             seed=seed0 + k))
+        common.message(f"synth: record {k + 1}/{args.count} (seed {seed0 + k}) done")
     check = check_ec8_compatibility(motions, target)
 
     staged = []
