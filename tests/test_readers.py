@@ -324,3 +324,40 @@ def test_obspy_round_trip(tmp_path):
     motion = read_record(path, units="m/s2")
     np.testing.assert_allclose(motion.acceleration, acc)
     assert (motion.time_step, motion.station, motion.component) == (0.01, "XX.ABC", "HNE")
+
+
+KNET = """Origin Time       2008/06/14 08:43:00
+Lat.              39.030
+Long.             140.881
+Depth. (km)       8
+Mag.              7.2
+Station Code      IWT010
+Station Lat.      39.0137
+Station Long.     140.8733
+Station Height(m) 250
+Record Time       2008/06/14 08:43:19
+Sampling Freq(Hz) 100Hz
+Duration Time(s)  0.16
+Dir.              N-S
+Scale Factor      3920(gal)/6182761
+Max. Acc. (gal)   1.268
+Last Correction   2008/06/14 08:43:19
+Memo.
+  1000  -1000  2000  500  0  0  0  0
+  100  200  300  400  500  600  700  800
+"""
+
+
+def test_knet_through_obspy(tmp_path):
+    pytest.importorskip("obspy")
+    path = tmp_path / "IWT0100806140843.NS"
+    path.write_text(KNET)
+    assert detect_format(path) == "obspy"
+    motion = read_record(path)
+    counts = np.array([1000, -1000, 2000, 500, 0, 0, 0, 0, 100, 200, 300, 400, 500, 600, 700,
+                       800])
+    # scale factor 3920 gal / 6182761 counts; 1 gal = 0.01 m/s^2
+    np.testing.assert_allclose(motion.acceleration, counts * 3920 / 6182761 * 0.01, rtol=1e-12)
+    assert (motion.time_step, motion.format, motion.units_read) == (0.01, "obspy-knet", "m/s2")
+    assert motion.station.endswith("IWT010")
+    assert motion.pga == pytest.approx(1.268e-2, rel=1e-3)  # the header's Max. Acc. (gal)

@@ -9,7 +9,7 @@ format         recognised by                                units
                line among the first lines
 ``esm``        ``SAMPLING_INTERVAL_S:``/``NDATA:`` keys     header ``UNITS``
 ``cosmos-v2``  "(Format v01.20 with 13 text lines)"         data header
-``obspy-*``    binary content (miniSEED, SAC) or a K-NET    K-NET: cm/s^2;
+``obspy-*``    binary content (miniSEED, SAC) or a K-NET    K-NET: m/s^2;
                ASCII header; needs ``cabiso[seismo]``       else given
 ``text``       rows of one or two numbers                   header or given
 =============  ===========================================  =================

@@ -1,7 +1,8 @@
 """Seismological formats (miniSEED, SAC, K-NET, ...) through obspy, an optional extra.
 
 Install with ``pip install cabiso[seismo]``. The file must hold one trace. K-NET/KiK-net
-samples are multiplied by the file's calibration factor, which gives cm/s^2; for other
+samples are multiplied by obspy's calibration factor (the file's scale factor, converted
+by obspy from gal to m/s^2); for other
 formats the samples are taken as they are and their units must be given (a raw
 miniSEED holds counts: remove the instrument response first).
 
@@ -21,7 +22,7 @@ from ...errors import InputError
 from ..ground_motion import GroundMotion
 from . import _text
 
-_CALIBRATED = {"KNET": "cm/s2"}  # formats whose calibrated samples have known units
+_CALIBRATED = {"KNET": "m/s2"}  # formats whose calibrated samples have known units
 
 
 def sniff(raw: bytes) -> bool:
