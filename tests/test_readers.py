@@ -13,7 +13,8 @@ G = 9.80665  # standard gravity [m/s^2]
 
 
 def _provenance(records_dir):
-    """(path, dt_s, npts, pga_g) of every file listed in a PROVENANCE.txt."""
+    """(path, dt_s, npts, pga_g, half a unit of pga_g's last digit) of every file listed
+    in a PROVENANCE.txt."""
     cases = []
     for prov in sorted(records_dir.glob("*/PROVENANCE.txt")):
         text = prov.read_text()
@@ -21,21 +22,22 @@ def _provenance(records_dir):
             name = re.match(r"FILE: (\S+)", block).group(1)
             dt = float(re.search(r"dt = ([\d.]+) s", block).group(1))
             npts = int(re.search(r"npts\(header\) = (\d+)", block).group(1))
-            pga = float(re.search(r"PGA = ([\d.]+) g", block).group(1))
-            d595 = float(re.search(r"D5-95 = ([\d.]+) s", block).group(1))
-            cases.append((prov.parent / name, dt, npts, pga, d595))
+            pga_text = re.search(r"PGA = ([\d.]+) g", block).group(1)
+            cases.append((prov.parent / name, dt, npts, float(pga_text),
+                          0.5 * 10.0 ** -len(pga_text.split(".")[1])))
     return cases
 
 
 def test_every_provenance_record_reads_with_its_npts_dt_and_pga(records_dir):
     cases = _provenance(records_dir)
     assert len(cases) == 28  # 9 stations x 3 components + El Centro
-    for path, dt, npts, pga_g, _ in cases:
+    for path, dt, npts, pga_g, half_unit in cases:
         motion = read_record(path)
         assert motion.npts == npts, path.name
-        assert motion.time_step == pytest.approx(dt, rel=1e-3), path.name
-        # PROVENANCE gives 4 significant digits: 0.1 % covers the rounding
+        assert motion.time_step == dt, path.name
         assert motion.pga / G == pytest.approx(pga_g, rel=1e-3), path.name
+        # and it rounds to the printed value (3 or 4 significant digits)
+        assert abs(motion.pga / G - pga_g) <= half_unit, path.name
         assert motion.source == str(path)
 
 
