@@ -50,6 +50,7 @@ from ..errors import InputError
 from ..system import STANDARD_GRAVITY
 from .ec8 import EC8Spectrum
 from .ground_motion import GroundMotion
+from .processing import significant_duration
 
 #: Default period band checked against the 90 % rule [s] (see the module text).
 DEFAULT_BAND_S = (0.15, 2.0)
@@ -290,15 +291,6 @@ def stationary_duration(motion: GroundMotion) -> float | None:
                 if token.startswith("stationary_s="):
                     return float(token.split("=", 1)[1])
     return None
-
-
-def significant_duration(motion: GroundMotion, lo: float = 0.05, hi: float = 0.95) -> float:
-    """Time between ``lo`` and ``hi`` of the Arias intensity build-up [s] (Trifunac-Brady)."""
-    a2 = motion.acceleration**2
-    husid = np.concatenate([[0.0], np.cumsum(0.5 * (a2[:-1] + a2[1:]))])
-    husid /= husid[-1]
-    t = motion.time
-    return float(np.interp(hi, husid, t) - np.interp(lo, husid, t))
 
 
 def check_ec8_compatibility(motions, target: EC8Spectrum, band_s=DEFAULT_BAND_S,
