@@ -1,0 +1,63 @@
+"""Round trips: parameters -> synthetic rig with noise -> reduction -> identification."""
+
+import pytest
+
+from cabiso import BoucWenLaw, InputError, Isolator
+from cabiso.identify import identify
+from cabiso.rig import reduce_rig_test, synthesize_rig_test
+
+
+def paper_matrix(isolator, noise=True, amplitudes=(0.02, 0.03), frequencies=(0.1, 0.5, 1.0)):
+    """The paper's test matrix: A x f x contact on/off at N = 1220 N."""
+    tests, seed = [], 0
+    for a in amplitudes:
+        for f in frequencies:
+            for contact in (True, False):
+                seed += 1
+                tests.append(reduce_rig_test(synthesize_rig_test(
+                    isolator, a, f, contact=contact, seed=seed, noise=noise)))
+    return tests
+
+
+CASES = {
+    "table1": Isolator.wrs_btu(),
+    "strong_hysteresis": Isolator.wrs_btu(kw=40.0, rho=300.0),
+    "nearly_linear": Isolator.wrs_btu(kw=0.5, knl=1.0e4),
+}
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_round_trip_recovers_parameters(name):
+    iso = CASES[name]
+    fit = identify(paper_matrix(iso))
+    p = fit.parameters
+    for key in ("ke", "knl", "sigma_v", "kw"):
+        assert p[key] == pytest.approx(getattr(iso, key), rel=0.05), key
+    assert p["rho"] == pytest.approx(iso.rho, rel=0.05)
+    assert p["fr"] == pytest.approx(iso.fr, rel=0.10)
+    assert all(t.nrmse < 0.01 for t in fit.tests)
+    assert set(fit.confidence_95) >= {"ke", "knl", "sigma_v", "kw", "fr", "rho"}
+
+
+def test_classic_law_round_trip_and_model_choice():
+    law = BoucWenLaw(A=400.0, beta=300.0, gamma=100.0, n=2.0)
+    iso = Isolator(ke=1000.0, knl=9e5, sigma_v=90.0, kw=10.0, fr=0.005, hysteresis=law)
+    tests = paper_matrix(iso, noise=False, amplitudes=(0.03,), frequencies=(0.5, 1.0))
+    bw = identify(tests, "bouc-wen")
+    simple = identify(tests, "wrs-btu")
+    assert bw.parameters["bw_n"] == pytest.approx(2.0, rel=1e-3)
+    assert bw.parameters["bw_a"] == pytest.approx(400.0, rel=1e-3)
+    assert bw.parameters["bw_beta"] == pytest.approx(300.0, rel=1e-3)
+    assert bw.parameters["kw"] == pytest.approx(10.0, rel=1e-3)
+    assert bw.bic < simple.bic
+
+
+def test_no_contact_tests_leave_fr_unidentified():
+    tests = [t for t in paper_matrix(CASES["table1"], frequencies=(0.5,)) if not t.contact]
+    fit = identify(tests)
+    assert fit.parameters["fr"] == 0.0 and fit.confidence_95["fr"] is None
+
+
+def test_unknown_model():
+    with pytest.raises(InputError, match="unknown model 'spline'"):
+        identify([], "spline")
