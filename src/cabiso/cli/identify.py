@@ -6,6 +6,7 @@ from dataclasses import replace
 
 from ..analysis.cycles import cycle_table
 from ..config import cabinet_to_toml
+from ..errors import InputError
 from ..identify import MODELS, identify
 from ..plotting import figure, save
 from ..plotting.characterisation import plot_fit, plot_metrics_vs_amplitude, plot_residuals
@@ -34,7 +35,6 @@ def add_parser(subparsers):
 def run(args) -> int:
     cabinet = cabinet_from_args(args)
     if args.model not in MODELS:
-        from ..errors import InputError
         raise InputError(f"--model: unknown model {args.model!r} (choose {', '.join(MODELS)})")
     tests = [reduce_file(path, args) for path in args.files]
     message(f"identify: {len(tests)} test(s), model {args.model}")
