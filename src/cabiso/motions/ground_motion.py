@@ -80,6 +80,35 @@ class GroundMotion:
         """Peak ground acceleration in units of standard gravity [g]."""
         return self.pga / STANDARD_GRAVITY
 
+    def integrated(self) -> tuple[np.ndarray, np.ndarray]:
+        """Ground velocity [m/s] and displacement [m] at the samples, from rest.
+
+        Exact for the piecewise-linear acceleration: v_{k+1} = v_k + dt (a_k + a_{k+1})/2,
+        x_{k+1} = x_k + dt v_k + dt^2 (2 a_k + a_{k+1})/6.
+        """
+        a, dt = self.acceleration, self.time_step
+        v = np.concatenate(([0.0], np.cumsum(0.5 * dt * (a[:-1] + a[1:]))))
+        x = np.concatenate(([0.0], np.cumsum(dt * v[:-1] + dt**2 * (2 * a[:-1] + a[1:]) / 6)))
+        return v, x
+
+    def velocity_displacement_at(self, t) -> tuple[np.ndarray, np.ndarray]:
+        """Exact ground velocity [m/s] and displacement [m] at arbitrary times t [s].
+
+        Zero before the record; after its end the acceleration is zero, so the ground
+        keeps its final velocity.
+        """
+        t = np.asarray(t, dtype=float)
+        vk, xk = self.integrated()
+        a, dt = self.acceleration, self.time_step
+        x_rel = np.clip((t - self.start_time) / dt, 0.0, None)
+        k = np.minimum(np.floor(x_rel).astype(np.int64), self.npts - 1)
+        tau = (x_rel - k) * dt
+        slope = np.where(k < self.npts - 1, (a[np.minimum(k + 1, self.npts - 1)] - a[k]) / dt, 0.0)
+        a0 = np.where(k < self.npts - 1, a[k], 0.0)
+        vel = vk[k] + a0 * tau + slope * tau**2 / 2
+        disp = xk[k] + vk[k] * tau + a0 * tau**2 / 2 + slope * tau**3 / 6
+        return vel, disp
+
     def processed(self, step: str, **changes) -> "GroundMotion":
         """A copy with ``changes`` applied and ``step`` appended to the history."""
         return replace(self, history=self.history + (step,), **changes)

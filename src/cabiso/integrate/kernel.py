@@ -1,0 +1,423 @@
+"""Compiled kernel: event-driven, error-controlled integration of Eq. (10).
+
+The cabinet's relative motion between events is smooth; the non-smooth parts are
+handled as events, never smeared:
+
+* the direction of sliding ``s`` = sgn(d') is a *mode*, constant over a segment, so the
+  right-hand side (friction f_r N s, hysteresis |d'| = s d') is smooth within it;
+* a zero of d' ends a segment. It is located by the Illinois method on real
+  Runge-Kutta steps (not on an interpolant), so the state at the event is as accurate
+  as any step, and d' is set to exactly 0 there;
+* at d' = 0 with friction, the cabinet sticks (s = 0) while the static demand
+  |m x_g'' + n F_c(d, 0, w)| stays within the capacity n f_r N. While stuck d, w and
+  the energies are frozen exactly; release is located by bisection on the (analytic or
+  piecewise-linear) ground acceleration, and the cabinet leaves in the direction of
+  the net demand;
+* recorded ground acceleration is piecewise linear: steps never cross a sample, so
+  every step sees a smooth input.
+
+Between events the Dormand-Prince 5(4) pair (local extrapolation, order 5) runs under a
+mixed error test |err_i| <= atol + rtol |y_i| on d, d', w. Steps also end on every
+requested output time, so outputs are step values, not interpolations.
+
+State vector y (length :data:`NSTATE`)::
+
+    0 d [m]   1 d' [m/s]   2 w [-]
+    3 input energy      integral of -m x_g'' d' dt          [J]
+    4 viscous energy    integral of n sigma_v d'^2 dt        [J]
+    5 friction energy   integral of n f_r N |d'| dt          [J]
+    6 hysteretic work   integral of n k_w w d' dt            [J]
+
+Parameter vector p: [m, n, ke, knl, sigma_v, kw, frN, A, beta, gamma, nexp] with frN
+the sliding friction force of one isolator [N] (see
+:meth:`cabiso.Isolator.kernel_parameters`).
+
+Ground: ``gkind`` 0 = harmonic a_g sin(omega t) with gpar = [a_g, omega];
+``gkind`` 1 = samples ``gacc`` at t0 + k dt with gpar = [t0, dt], zero outside.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+NSTATE = 7
+HARMONIC = 0
+SAMPLED = 1
+
+# status codes returned in stats[4]
+OK = 0
+STEP_TOO_SMALL = 1
+TOO_MANY_STEPS = 2
+
+# Dormand-Prince 5(4) coefficients (Dormand & Prince 1980; Hairer, Norsett & Wanner,
+# Solving ODEs I, Table 5.2).
+C2, C3, C4, C5 = 1 / 5, 3 / 10, 4 / 5, 8 / 9
+A21 = 1 / 5
+A31, A32 = 3 / 40, 9 / 40
+A41, A42, A43 = 44 / 45, -56 / 15, 32 / 9
+A51, A52, A53, A54 = 19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729
+A61, A62, A63, A64, A65 = 9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656
+B1, B3, B4, B5, B6 = 35 / 384, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84
+E1, E3, E4, E5, E6, E7 = (71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525,
+                          -1 / 40)
+
+
+@njit(cache=True, nogil=True)
+def ground_acceleration(t, gkind, gpar, gacc):
+    """x_g''(t) [m/s^2]: harmonic, or linear interpolation of samples (0 outside)."""
+    if gkind == HARMONIC:
+        return gpar[0] * math.sin(gpar[1] * t)
+    x = (t - gpar[0]) / gpar[1]
+    n = gacc.shape[0]
+    if x < 0.0 or x > n - 1:
+        return 0.0
+    k = int(math.floor(x))
+    if k >= n - 1:
+        return gacc[n - 1]
+    f = x - k
+    return gacc[k] + f * (gacc[k + 1] - gacc[k])
+
+
+@njit(cache=True, nogil=True)
+def next_breakpoint(t, gkind, gpar, gacc):
+    """The first time after t where the ground input is not smooth (inf if none).
+
+    Sampled input: the next sample time. Harmonic input: the next extremum of the
+    acceleration (used only while stuck, to bracket the release exactly).
+    """
+    if gkind == HARMONIC:
+        omega = gpar[1]
+        phase = omega * t - 0.5 * math.pi
+        k = math.floor(phase / math.pi) + 1.0
+        tb = (k * math.pi + 0.5 * math.pi) / omega
+        if tb <= t:
+            tb = ((k + 1.0) * math.pi + 0.5 * math.pi) / omega
+        return tb
+    t0, dt = gpar[0], gpar[1]
+    n = gacc.shape[0]
+    x = (t - t0) / dt
+    if x < 0.0:
+        return t0
+    k = math.floor(x + 1e-9) + 1.0
+    if k > n - 1:
+        return math.inf
+    return t0 + k * dt
+
+
+@njit(cache=True, nogil=True)
+def static_demand(t, d, w, p, gkind, gpar, gacc):
+    """Force the friction must resist to keep d' = 0: -m x_g'' - n F_c(d, 0, w) [N]."""
+    m, n = p[0], p[1]
+    fc = p[2] * d + p[3] * d * d * d + p[5] * w
+    return -m * ground_acceleration(t, gkind, gpar, gacc) - n * fc
+
+
+@njit(cache=True, nogil=True)
+def rhs(t, y, s, p, gkind, gpar, gacc, dy):
+    """Time derivative of the state in sliding mode s = sgn(d') in {-1, +1}."""
+    m, n = p[0], p[1]
+    ke, knl, sv, kw, frn = p[2], p[3], p[4], p[5], p[6]
+    A, beta, gamma, nexp = p[7], p[8], p[9], p[10]
+    d, v, w = y[0], y[1], y[2]
+    ag = ground_acceleration(t, gkind, gpar, gacc)
+    fc = ke * d + knl * d * d * d + sv * v + kw * w
+    dy[0] = v
+    dy[1] = -ag - n * (fc + frn * s) / m
+    aw = abs(w)
+    if nexp == 1.0:
+        dy[2] = v * (A - s * beta * w - gamma * aw)
+    else:
+        wn1 = aw ** (nexp - 1.0)
+        dy[2] = v * (A - s * beta * wn1 * w - gamma * wn1 * aw)
+    dy[3] = -m * ag * v
+    dy[4] = n * sv * v * v
+    dy[5] = n * frn * s * v
+    dy[6] = n * kw * w * v
+
+
+@njit(cache=True, nogil=True)
+def dp5_step(t, y, k1, h, s, p, gkind, gpar, gacc, ynew, k7, work):
+    """One Dormand-Prince step of size h from (t, y) with k1 = f(t, y).
+
+    Writes the 5th-order solution to ``ynew``, f(t+h, ynew) to ``k7`` and returns the
+    scaled error estimate's raw components in work[5] (difference vector).
+    """
+    ns = y.shape[0]
+    k2, k3, k4, k5, k6, yt, err = (work[0], work[1], work[2], work[3], work[4], work[5],
+                                   work[6])
+    for i in range(ns):
+        yt[i] = y[i] + h * A21 * k1[i]
+    rhs(t + C2 * h, yt, s, p, gkind, gpar, gacc, k2)
+    for i in range(ns):
+        yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i])
+    rhs(t + C3 * h, yt, s, p, gkind, gpar, gacc, k3)
+    for i in range(ns):
+        yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i])
+    rhs(t + C4 * h, yt, s, p, gkind, gpar, gacc, k4)
+    for i in range(ns):
+        yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
+    rhs(t + C5 * h, yt, s, p, gkind, gpar, gacc, k5)
+    for i in range(ns):
+        yt[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i]
+                            + A65 * k5[i])
+    rhs(t + h, yt, s, p, gkind, gpar, gacc, k6)
+    for i in range(ns):
+        ynew[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i]
+                              + B6 * k6[i])
+    rhs(t + h, ynew, s, p, gkind, gpar, gacc, k7)
+    for i in range(ns):
+        err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i]
+                      + E7 * k7[i])
+
+
+@njit(cache=True, nogil=True)
+def error_norm(y, ynew, err, rtol, atol):
+    """RMS of err / (atol + rtol max(|y|, |ynew|)) over d, d', w (energies excluded)."""
+    acc = 0.0
+    for i in range(3):
+        sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+        acc += (err[i] / sc) ** 2
+    return math.sqrt(acc / 3.0)
+
+
+@njit(cache=True, nogil=True)
+def slip_direction(t, y, p, gkind, gpar, gacc, s_old, tiny):
+    """Mode after d' = 0 at time t: -1/+1 to slide that way, 0 to stick."""
+    n = p[1]
+    cap = n * p[6]
+    f = static_demand(t, y[0], y[2], p, gkind, gpar, gacc)
+    if abs(f) > cap + tiny:
+        return 1 if f > 0 else -1
+    if cap > 0.0:
+        return 0
+    # frictionless and no net force at this instant: look a moment ahead
+    f2 = static_demand(t + 1e-7, y[0], y[2], p, gkind, gpar, gacc)
+    if f2 > 0:
+        return 1
+    if f2 < 0:
+        return -1
+    return -s_old if s_old != 0 else 1
+
+
+@njit(cache=True, nogil=True)
+def release_time(ta, tb, y, p, gkind, gpar, gacc):
+    """First time in (ta, tb] where the static demand exceeds the friction capacity.
+
+    Assumes the demand is monotonic on [ta, tb] (the caller splits at breakpoints) and
+    that it exceeds the capacity at tb; bisection to the last representable bit.
+    """
+    cap = p[1] * p[6]
+    lo, hi = ta, tb
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:
+            break
+        if abs(static_demand(mid, y[0], y[2], p, gkind, gpar, gacc)) > cap:
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+@njit(cache=True, nogil=True)
+def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_steps,
+              out_y, out_s, stats):
+    """Integrate from (t0, y0) and store the state at every time of ``t_out``.
+
+    Parameters
+    ----------
+    y0 : float64[NSTATE]
+        Initial state (d [m], d' [m/s], w [-], energies [J]); a zero d' starts in the
+        mode the demand gives (stick or slide).
+    t0 : float
+        Initial time [s]; t_out must be increasing and >= t0.
+    gkind, gpar, gacc : ground input (see module docstring).
+    p : float64[11]
+        Parameters (module docstring).
+    rtol, atol : float
+        Relative and absolute tolerance on d [m], d' [m/s], w [-].
+    h0, hmax : float
+        First trial step and largest step [s] (h0 <= 0 chooses one).
+    max_steps : int
+        Give up (status TOO_MANY_STEPS) beyond this many accepted steps.
+    out_y : float64[len(t_out), NSTATE]
+        Filled with the states at t_out.
+    out_s : int8[len(t_out)]
+        Filled with the mode (-1, 0 stuck, +1) at t_out.
+    stats : int64[6]
+        Out: accepted steps, rejected steps, d'=0 events, stick phases, status, unused.
+
+    Returns
+    -------
+    y : float64[NSTATE]
+        Final state.
+    h : float
+        Last step size [s], to continue with.
+    """
+    ns = NSTATE
+    y = y0.copy()
+    ynew = np.empty(ns)
+    yev = np.empty(ns)
+    k1 = np.empty(ns)
+    k7 = np.empty(ns)
+    k7ev = np.empty(ns)
+    work = np.empty((7, ns))
+    t = t0
+    tiny = 1e-12 * (p[0] * 1.0 + 1.0)
+    for i in range(6):
+        stats[i] = 0
+    if y[1] > 0.0:
+        s = 1
+    elif y[1] < 0.0:
+        s = -1
+    else:
+        s = slip_direction(t, y, p, gkind, gpar, gacc, 0, tiny)
+    if s == 0:
+        stats[3] += 1
+    h = h0 if h0 > 0.0 else min(hmax, 1e-3)
+    if s != 0:
+        rhs(t, y, s, p, gkind, gpar, gacc, k1)
+    nout = t_out.shape[0]
+    iout = 0
+    # outputs at t0 itself
+    while iout < nout and t_out[iout] <= t:
+        for i in range(ns):
+            out_y[iout, i] = y[i]
+        out_s[iout] = s
+        iout += 1
+    while iout < nout:
+        if stats[0] >= max_steps:
+            stats[4] = TOO_MANY_STEPS
+            break
+        t_target = t_out[iout]
+        tb = next_breakpoint(t, gkind, gpar, gacc)
+        if s == 0:
+            # ---- stuck: d' = 0 exactly, state frozen; look for the release ----
+            t_end = t_target
+            if gkind == SAMPLED and tb < t_end:
+                t_end = tb
+            if gkind == HARMONIC and tb < t_end:
+                t_end = tb
+            cap = p[1] * p[6]
+            fa = static_demand(t_end, y[0], y[2], p, gkind, gpar, gacc)
+            if abs(fa) > cap:
+                t = release_time(t, t_end, y, p, gkind, gpar, gacc)
+                y[1] = 0.0
+                s = slip_direction(t, y, p, gkind, gpar, gacc, 0, 0.0)
+                if s == 0:  # exactly at capacity: step past it
+                    s = 1 if fa > 0 else -1
+                rhs(t, y, s, p, gkind, gpar, gacc, k1)
+            else:
+                t = t_end
+            stats[0] += 1
+        else:
+            # ---- sliding in direction s: one error-controlled step ----
+            t_end = t_target
+            if gkind == SAMPLED and tb < t_end:
+                t_end = tb
+            hh = min(h, hmax, t_end - t)
+            lands = hh >= t_end - t
+            if lands:
+                hh = t_end - t
+            if hh <= 1e-14 * max(1.0, abs(t)):
+                # already on the target (round-off): snap
+                t = t_end
+            else:
+                dp5_step(t, y, k1, hh, s, p, gkind, gpar, gacc, ynew, k7, work)
+                errn = error_norm(y, ynew, work[6], rtol, atol)
+                if errn > 1.0:
+                    stats[1] += 1
+                    h = hh * max(0.2, 0.9 * errn ** -0.2)
+                    if h < 1e-14 * max(1.0, abs(t)):
+                        stats[4] = STEP_TOO_SMALL
+                        break
+                    continue
+                # a dip of s*d' below zero inside the step? cubic Hermite check
+                v0, v1, a0, a1 = s * y[1], s * ynew[1], s * k1[1], s * k7[1]
+                dip = False
+                if v1 > 0.0 and a0 < 0.0 and a1 > 0.0:
+                    # minimum of the Hermite cubic of s*d' on [0, hh]
+                    best = min(v0, v1)
+                    for j in range(1, 16):
+                        th = j / 16.0
+                        h00 = 2 * th**3 - 3 * th**2 + 1
+                        h10 = th**3 - 2 * th**2 + th
+                        h01 = -2 * th**3 + 3 * th**2
+                        h11 = th**3 - th**2
+                        vv = h00 * v0 + h10 * hh * a0 + h01 * v1 + h11 * hh * a1
+                        if vv < best:
+                            best = vv
+                    if best < 0.0:
+                        dip = True
+                if dip or (v0 <= 0.0 and v1 < 0.0):
+                    # a dip, or leaving d' = 0 the wrong way: shorter steps resolve it
+                    if hh < 1e-12 * max(1.0, abs(t)):
+                        s = slip_direction(t, y, p, gkind, gpar, gacc, s, tiny)
+                        if s == 0:
+                            stats[3] += 1
+                        else:
+                            rhs(t, y, s, p, gkind, gpar, gacc, k1)
+                        continue
+                    h = 0.5 * hh
+                    stats[1] += 1
+                    continue
+                if v1 <= 0.0:
+                    # ---- d' = 0 inside (t, t+hh]: Illinois on real RK steps ----
+                    tau = hh
+                    for i in range(ns):
+                        yev[i] = ynew[i]
+                    lo, flo = 0.0, v0
+                    hi, fhi = hh, v1
+                    side = 0
+                    vscale = 1e-14 * max(v0, -v1)
+                    if v1 < 0.0:
+                        tau = hh * v0 / (v0 - v1)
+                    for _ in range(60 if v1 < 0.0 else 0):
+                        dp5_step(t, y, k1, tau, s, p, gkind, gpar, gacc, yev, k7ev, work)
+                        fv = s * yev[1]
+                        if abs(fv) <= vscale:
+                            break
+                        if fv > 0.0:
+                            lo, flo = tau, fv
+                            if side == 1:
+                                fhi *= 0.5
+                            side = 1
+                        else:
+                            hi, fhi = tau, fv
+                            if side == -1:
+                                flo *= 0.5
+                            side = -1
+                        if hi - lo <= 4e-16 * max(1.0, abs(t) + hh):
+                            break
+                        tau = lo + (hi - lo) * flo / (flo - fhi)
+                        if tau <= lo or tau >= hi:
+                            tau = 0.5 * (lo + hi)
+                    t = t + tau
+                    for i in range(ns):
+                        y[i] = yev[i]
+                    y[1] = 0.0
+                    stats[0] += 1
+                    stats[2] += 1
+                    s = slip_direction(t, y, p, gkind, gpar, gacc, s, tiny)
+                    if s == 0:
+                        stats[3] += 1
+                    else:
+                        rhs(t, y, s, p, gkind, gpar, gacc, k1)
+                    h = max(hh, 1e-6)
+                    continue
+                t = t_end if lands else t + hh
+                for i in range(ns):
+                    y[i] = ynew[i]
+                    k1[i] = k7[i]
+                stats[0] += 1
+                fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** -0.2))
+                h = hh * fac if not lands or fac < 1.0 else max(h, hh * fac)
+        while iout < nout and t_out[iout] <= t:
+            for i in range(ns):
+                out_y[iout, i] = y[i]
+            out_s[iout] = s
+            iout += 1
+    return y, h
