@@ -1,0 +1,62 @@
+"""Running many independent cases at once (frequencies, scale factors, campaigns).
+
+The compiled kernel releases the GIL (``nogil=True``), so a thread pool runs cases on
+all cores of one machine without pickling anything. :func:`map_cases` keeps the order
+of its inputs, shows progress on stderr when asked, and re-raises the first failure.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+
+def default_workers() -> int:
+    """Worker count: the CPUs this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def map_cases(func, items, *, workers: int | None = None, progress: str | None = None):
+    """``[func(item) for item in items]``, computed in parallel, in input order.
+
+    Parameters
+    ----------
+    func : callable
+        Runs one case; it should spend its time in the compiled kernel.
+    items : iterable
+        The cases.
+    workers : int, optional
+        Threads to use (default :func:`default_workers`); 1 runs in this thread.
+    progress : str, optional
+        A label: show a progress bar on stderr with it.
+    """
+    items = list(items)
+    workers = default_workers() if workers is None else max(1, int(workers))
+    bar = None
+    if progress and len(items) > 1:
+        from tqdm import tqdm
+        bar = tqdm(total=len(items), desc=progress, file=sys.stderr, leave=False,
+                   disable=None)
+    try:
+        if workers == 1 or len(items) <= 1:
+            results = []
+            for item in items:
+                results.append(func(item))
+                if bar is not None:
+                    bar.update()
+            return results
+        with ThreadPoolExecutor(max_workers=min(workers, len(items))) as pool:
+            futures = [pool.submit(func, item) for item in items]
+            results = []
+            for future in futures:
+                results.append(future.result())
+                if bar is not None:
+                    bar.update()
+            return results
+    finally:
+        if bar is not None:
+            bar.close()

@@ -1,0 +1,1 @@
+"""Independent peers used to cross-validate and benchmark cabiso (optional)."""

@@ -1,0 +1,120 @@
+"""The isolated cabinet in OpenSees (openseespy), for cross-validation and benchmarks.
+
+Mapping of Eq. (2)-(4) onto OpenSees uniaxial materials in parallel on a zeroLength
+element (node 1 fixed, node 2 carries m_c), driven by UniformExcitation, so OpenSees
+solves for the relative displacement d as cabiso does:
+
+* ``BoucWen`` (Haukaas' material): stress = alpha ko u + (1 - alpha) ko z with
+  z' = u' (Ao - |z|^n (gamma + beta sgn(u' z))). With z = w / A [m] (A of the
+  cabinet law, [1/m]) this is the classic law exactly when
+  Ao = 1, beta_os = beta A^(n-1), gamma_os = gamma A^(n-1), (1 - alpha) ko = n k_w A
+  and alpha ko = n k_e (so the linear spring rides in the same material).
+* ``Viscous`` C = n sigma_v, exponent 1.
+* ``ElasticMultiLinear`` for n k_nl d^3, tabulated over +-``cubic_range`` (an
+  approximation: piecewise linear between ``cubic_points`` points).
+* ``ElasticPP`` for the BTU friction n f_r N: Coulomb friction regularised by an
+  elastic branch of ``friction_yield`` metres (OpenSees has no exact stick-slip for a
+  uniaxial zeroLength element).
+
+OpenSees integrates z by backward Euler inside Newmark's average-acceleration rule, so
+it converges at first order in its time step; cabiso's kernel is event-driven and
+fifth order. The functions import openseespy lazily and raise ImportError if absent.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..motions.ground_motion import GroundMotion
+from ..motions.harmonic import HarmonicMotion
+from ..system import Cabinet
+
+
+def available() -> tuple[bool, str]:
+    """(True, '') if openseespy imports here, else (False, the reason)."""
+    try:
+        import openseespy.opensees  # noqa: F401
+    except Exception as exc:  # the Linux wheel raises RuntimeError without libblas3
+        return False, f"openseespy cannot be imported: {exc}"
+    return True, ""
+
+
+def simulate_opensees(cabinet: Cabinet, motion, time_step: float, *, duration=None,
+                      friction_yield: float = 1e-5, cubic_range: float = 0.25,
+                      cubic_points: int = 401, tolerance: float = 1e-12) -> dict:
+    """Run the cabinet in OpenSees with a fixed analysis step ``time_step`` [s].
+
+    Returns ``{"t_s", "d_m", "v_ms", "a_abs_ms2"}`` at every analysis step. For a
+    :class:`GroundMotion`, ``time_step`` should divide the record's step (the Path
+    time series interpolates linearly, as cabiso does).
+    """
+    import openseespy.opensees as ops
+
+    iso, n, m = cabinet.isolator, cabinet.isolators, cabinet.mass
+    law = iso.hysteresis
+    if duration is None:
+        duration = motion.duration
+    ops.wipe()
+    ops.model("basic", "-ndm", 1, "-ndf", 1)
+    ops.node(1, 0.0)
+    ops.node(2, 0.0)
+    ops.fix(1, 1)
+    ops.mass(2, m)
+    tags = []
+    k_lin, k_hys = n * iso.ke, n * iso.kw * law.A
+    if k_lin + k_hys > 0:
+        ko = k_lin + k_hys
+        alpha = k_lin / ko
+        scale = law.A ** (law.n - 1) if law.A > 0 else 0.0
+        ops.uniaxialMaterial("BoucWen", 1, alpha, ko, law.n, law.gamma * scale,
+                             law.beta * scale, 1.0, 0.0, 0.0, 0.0)
+        tags.append(1)
+    if iso.sigma_v > 0:
+        ops.uniaxialMaterial("Viscous", 2, n * iso.sigma_v, 1.0)
+        tags.append(2)
+    if iso.knl > 0:
+        strain = np.linspace(-cubic_range, cubic_range, cubic_points)
+        stress = n * iso.knl * strain**3
+        ops.uniaxialMaterial("ElasticMultiLinear", 3, 0.0, "-strain", *strain.tolist(),
+                             "-stress", *stress.tolist())
+        tags.append(3)
+    capacity = cabinet.friction_capacity
+    if capacity > 0:
+        ops.uniaxialMaterial("ElasticPP", 4, capacity / friction_yield, friction_yield)
+        tags.append(4)
+    ops.uniaxialMaterial("Parallel", 10, *tags)
+    ops.element("zeroLength", 1, 1, 2, "-mat", 10, "-dir", 1)
+    if isinstance(motion, HarmonicMotion):
+        ops.timeSeries("Trig", 1, 0.0, duration + 10 * time_step, motion.period,
+                       "-factor", motion.acceleration_amplitude)
+    elif isinstance(motion, GroundMotion):
+        ops.timeSeries("Path", 1, "-dt", motion.time_step,
+                       "-values", *motion.acceleration.tolist(),
+                       "-startTime", motion.start_time)
+    else:
+        raise TypeError(f"unsupported motion type {type(motion).__name__}")
+    ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
+    ops.constraints("Plain")
+    ops.numberer("Plain")
+    ops.system("FullGeneral")
+    ops.test("NormDispIncr", tolerance, 50)
+    ops.algorithm("Newton")
+    ops.integrator("Newmark", 0.5, 0.25)
+    ops.analysis("Transient")
+    nsteps = int(round(duration / time_step))
+    t = np.zeros(nsteps + 1)
+    d = np.zeros(nsteps + 1)
+    v = np.zeros(nsteps + 1)
+    a = np.zeros(nsteps + 1)
+    for k in range(1, nsteps + 1):
+        if ops.analyze(1, time_step) != 0:
+            ops.wipe()
+            raise RuntimeError(f"OpenSees failed to converge at step {k}")
+        t[k] = ops.getTime()
+        d[k] = ops.nodeDisp(2, 1)
+        v[k] = ops.nodeVel(2, 1)
+        a[k] = ops.nodeAccel(2, 1)
+    ops.wipe()
+    ag = motion.acceleration(t) if isinstance(motion, HarmonicMotion) else \
+        np.interp(t, motion.time, motion.acceleration, left=0.0, right=0.0)
+    return {"t_s": t, "d_m": d, "v_ms": v, "a_abs_ms2": a + ag}
