@@ -156,7 +156,7 @@ def _coefficients(omega, damping, h):
     return np.stack([a11, a12, a21, a22, b11, b12, b21, b22], axis=-1)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _peaks(p, coef, nsub, two_z_w, w2, out):
     """Peak |u|, |u'|, |2 z w u' + w^2 u| for each oscillator row of ``coef``."""
     nper = coef.shape[0]
@@ -196,7 +196,7 @@ def _peaks(p, coef, nsub, two_z_w, w2, out):
         out[j, 2] = amax
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _history(p, coef, nsub, u_out, v_out):
     """Relative displacement and velocity at every sample, one oscillator."""
     a11, a12, a21, a22, b11, b12, b21, b22 = (

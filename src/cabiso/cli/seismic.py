@@ -1,0 +1,179 @@
+"""``cabiso seismic FILE``: the cabinet under a record at several scale factors.
+
+Prints, per scale factor, the PGA, the peak cabinet acceleration, the paper's
+acceleration ratio (peak ground over peak cabinet, Figs. 22-24), the peak relative
+displacement against the stroke, the residual displacement, the peak isolator force
+and the energy balance. Many scale factors run in parallel (progress on stderr).
+
+With ``--out DIR``: ``runs.csv`` (one row per scale factor), ``spectra.csv`` (ground
+and in-cabinet SA and PSA per scale factor), and for at most
+:data:`MAX_HISTORIES` runs (all of them when there are that few, otherwise the
+smallest, the largest and the one nearest to 1) ``history_sf<SF>.csv`` and the
+Figs. 22-24-style ``seismic.png``; ``ratio_trend.png`` when there are several.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import common
+
+#: Most runs whose time histories are written with --out [-].
+MAX_HISTORIES = 5
+
+
+def add_parser(subparsers):
+    from ..analysis.seismic import DEFAULT_FREE_VIBRATION_S, DEFAULT_SCALES
+    from ..motions.formats import UNITS
+
+    p = subparsers.add_parser(
+        "seismic", help="cabinet response to a record at several scale factors",
+        description="Simulate the isolated cabinet under a ground-motion record scaled by "
+                    "each scale factor (in parallel): peak cabinet acceleration, the "
+                    "paper's acceleration ratio (peak ground / peak cabinet), peak and "
+                    "residual relative displacement against the stroke, peak isolator "
+                    "force, energy balance, ground and in-cabinet spectra.")
+    p.add_argument("file", metavar="FILE", help="record (AT2, ESM, COSMOS V2, CSV/text, ...)")
+    p.add_argument("--scale", type=common.finite, nargs="+", metavar="SF",
+                   default=list(DEFAULT_SCALES),
+                   help="scale factors > 0 [-] (default 0.5 1 1.5, as Figs. 22-24)")
+    p.add_argument("--stroke", type=common.finite, metavar="M",
+                   help="allowable relative displacement [m] (default: the cabinet "
+                        "file's, else 0.05)")
+    p.add_argument("--damping", type=common.finite, default=0.05,
+                   help="damping ratio of the spectra [-], 0 <= zeta < 1 (default 0.05)")
+    p.add_argument("--free-vibration", type=common.finite, metavar="S",
+                   default=DEFAULT_FREE_VIBRATION_S,
+                   help="zero-input time after the record, before reading the residual "
+                        f"displacement [s] (default {DEFAULT_FREE_VIBRATION_S:g})")
+    p.add_argument("--no-spectra", action="store_true",
+                   help="skip the ground and in-cabinet spectra (faster)")
+    p.add_argument("--workers", type=common.positive_int, metavar="N",
+                   help="threads (default: all CPUs)")
+    p.add_argument("--dt", type=common.positive, metavar="S",
+                   help="time step [s] for a one-column text file")
+    p.add_argument("--units", choices=UNITS, help="units of the values in the file")
+    common.add_common(p, out_help="folder for runs.csv, spectra.csv, history CSVs and PNGs")
+    p.set_defaults(func=run)
+
+
+def _label(scale: float) -> str:
+    return f"sf{scale:.6g}"
+
+
+def history_indices(scales) -> list[int]:
+    """Runs whose histories ``--out`` writes: all if few, else min, nearest 1, max."""
+    scales = list(scales)
+    if len(scales) <= MAX_HISTORIES:
+        return list(range(len(scales)))
+    arr = np.asarray(scales)
+    picks = {int(np.argmin(arr)), int(np.argmin(np.abs(arr - 1.0))), int(np.argmax(arr))}
+    return sorted(picks)
+
+
+def _validate(args):
+    from ..errors import InputError
+
+    for s in args.scale:
+        if s <= 0:
+            raise InputError(f"--scale: scale factors must be > 0, got {s:g}")
+    labels = [_label(s) for s in args.scale]
+    if len(set(labels)) != len(labels):
+        raise InputError("--scale: the same scale factor is given twice")
+    if args.stroke is not None and args.stroke <= 0:
+        raise InputError(f"--stroke must be > 0 [m], got {args.stroke:g}")
+    if not 0 <= args.damping < 1:
+        raise InputError(f"--damping must be in [0, 1), got {args.damping:g}")
+    if args.free_vibration < 0:
+        raise InputError(f"--free-vibration must be >= 0 [s], got {args.free_vibration:g}")
+    if args.out is not None:
+        common.check_out_dir(args.out)
+
+
+def run(args) -> int:
+    from ..analysis.seismic import seismic_response
+    from ..motions import read_record
+
+    _validate(args)
+    cabinet = common.cabinet_from_args(args)
+    motion = read_record(args.file, dt=args.dt, units=args.units)
+    kept = history_indices(args.scale) if args.out is not None else []
+    result = seismic_response(
+        cabinet, motion, args.scale, stroke=args.stroke, damping=args.damping,
+        spectra=not args.no_spectra, free_vibration=args.free_vibration,
+        keep_histories=kept, workers=args.workers,
+        progress="seismic" if len(args.scale) > 1 else None)
+
+    data = result.to_dict()
+    with common.output_dir(args.out) as out:
+        if out is not None:
+            _write(out, result, kept)
+    if args.out is not None:
+        data["out"] = str(args.out)
+        data["histories_written"] = [result.runs[i].scale for i in kept]
+    common.emit(args, data, _human(args, result, kept))
+    return 0
+
+
+def _write(out, result, kept):
+    from ..plotting import figure, save
+    from ..plotting.seismic import plot_ratio_trend, seismic_figure
+
+    common.write_csv(out / "runs.csv", result.table())
+    for i in kept:
+        common.write_csv(out / f"history_{_label(result.runs[i].scale)}.csv",
+                         result.runs[i].response.columns())
+    if result.ground_spectrum is not None:
+        cols = {"period_s": result.ground_spectrum.periods_s}
+        for r in result.runs:
+            ground = result.ground_spectrum_at(r.scale)
+            tag = _label(r.scale)
+            cols |= {f"{tag}_ground_sa_ms2": ground.sa_ms2,
+                     f"{tag}_ground_psa_ms2": ground.psa_ms2,
+                     f"{tag}_cabinet_sa_ms2": r.cabinet_spectrum.sa_ms2,
+                     f"{tag}_cabinet_psa_ms2": r.cabinet_spectrum.psa_ms2}
+        common.write_csv(out / "spectra.csv", cols)
+    save(seismic_figure(result, kept, title=_name(result.motion)), out / "seismic.png",
+         dpi=100)
+    if len(result.runs) > 1:
+        fig, ax = figure(width=6.0, height=4.0)
+        plot_ratio_trend(ax, result)
+        ax.set_title(_name(result.motion), fontsize="medium")
+        save(fig, out / "ratio_trend.png")
+
+
+def _name(motion) -> str:
+    return " ".join(x for x in (motion.event, motion.station, motion.component) if x) \
+        or motion.source
+
+
+def _human(args, result, kept) -> str:
+    m, cab = result.motion, result.cabinet
+    lines = [
+        f"{args.file}: {_name(m)}, PGA {m.pga_g:.4g} g, {m.npts} samples at "
+        f"{m.time_step:g} s (+{result.free_vibration_s:g} s at rest)",
+        f"cabinet {cab.mass:g} kg on {cab.isolators} isolators, stroke "
+        f"{1e3 * cab.isolator.stroke:g} mm, small-amplitude frequency "
+        f"{cab.small_amplitude_frequency_hz:.3g} Hz",
+        "acceleration ratio = peak ground / peak cabinet acceleration (Figs. 22-24)", ""]
+    head = ("SF", "PGA [m/s2]", "cabinet [m/s2]", "ratio", "peak |d| [mm]",
+            "residual [mm]", "F peak [N]", "stroke", "energy err")
+    rows = [head]
+    for r in result.runs:
+        rows.append((f"{r.scale:g}", f"{r.pga_ms2:.4g}",
+                     f"{r.peak_cabinet_acceleration_ms2:.4g}",
+                     f"{r.acceleration_ratio:.3f}",
+                     f"{1e3 * r.peak_relative_displacement_m:.2f}",
+                     f"{1e3 * r.residual_displacement_m:.3f}",
+                     f"{r.peak_isolator_force_n:.1f}",
+                     "EXCEEDED" if r.stroke_exceeded else "ok",
+                     f"{r.energy_balance_error:.1e}"))
+    widths = [max(len(row[j]) for row in rows) for j in range(len(head))]
+    lines += ["  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in rows]
+    if args.out is not None:
+        lines.append(f"\nwrote {args.out}: runs.csv"
+                     + (", spectra.csv" if result.ground_spectrum is not None else "")
+                     + ", seismic.png" + (", ratio_trend.png" if len(result.runs) > 1 else "")
+                     + "; time histories for SF "
+                     + ", ".join(f"{result.runs[i].scale:g}" for i in kept))
+    return "\n".join(lines)
