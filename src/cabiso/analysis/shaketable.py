@@ -1,0 +1,451 @@
+"""Shake-table tests of the isolated cabinet: measured acceleration ratios (Fig. 17) and
+the model against the measurement (Fig. 19).
+
+There is no measured shake-table data in this repository; :func:`synthesize_shaketable_test`
+makes files of the same layout for tests and demonstrations.
+
+Data file
+---------
+A CSV with one header line of unit-carrying names and ``# key = value`` comment lines
+(before the data) that describe the test::
+
+    # amplitude_m = 0.01        nominal platform displacement amplitude [m] (optional)
+    # frequency_hz = 1.0        nominal forcing frequency [Hz] (optional)
+    t_s,a_platform_ms2,a_cabinet_ms2
+    0,0.0,0.0
+    ...
+
+Columns: time t_s [s] (strictly increasing and uniform), platform acceleration
+a_platform_ms2 and cabinet acceleration a_cabinet_ms2 [m/s^2] (two accelerometers,
+as in the paper). Extra columns are ignored; other header keys are kept as notes.
+
+Analysis (:func:`analyse_shaketable`)
+-------------------------------------
+The platform motion is not perfectly harmonic (paper, Sec. III), so:
+
+1. the forcing frequency is estimated from the platform acceleration
+   (:func:`cabiso.analysis.harmonics.estimate_frequency`: periodogram peak, then least
+   squares on the mean and the first ``harmonics`` harmonics);
+2. the analysis window is the largest whole number of cycles that ends at the last
+   sample after ``skip_cycles`` cycles of start-up transient are dropped;
+3. both signals are fitted there at that frequency (mean and ``harmonics``
+   harmonics); the acceleration ratio is |P_1 cabinet| / |P_1 platform|, the phase
+   that of P_1 cabinet / P_1 platform. As a steadiness check the ratio is also
+   computed on the two halves of the window (``ratio_spread``: their relative
+   difference).
+
+Model against measurement (:func:`compare_with_model`)
+------------------------------------------------------
+The measured platform acceleration, as a :class:`cabiso.GroundMotion` (piecewise
+linear between samples), drives the model from rest; the model's cabinet
+acceleration is compared sample by sample:
+NRMSE = RMS(model - measured) / (max - min of measured), over the analysis window
+and over the whole record.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..motions.ground_motion import GroundMotion
+from ..simulation import simulate
+from ..system import Cabinet
+from .harmonics import HarmonicFit, check_uniform, estimate_frequency, fit_harmonics
+
+#: Channels of a shake-table file, with their units.
+COLUMNS = ("t_s", "a_platform_ms2", "a_cabinet_ms2")
+#: Header keys read as numbers (all optional).
+NUMERIC_KEYS = ("amplitude_m", "frequency_hz")
+#: Harmonics modelled in the fits [-].
+DEFAULT_HARMONICS = 3
+#: Start-up cycles dropped before the analysis window [-].
+DEFAULT_SKIP_CYCLES = 5
+
+
+@dataclass(frozen=True)
+class ShakeTableRecord:
+    """The two accelerometer channels of one test and its header.
+
+    Attributes
+    ----------
+    t_s, a_platform_ms2, a_cabinet_ms2 : ndarray
+        Time [s], platform and cabinet acceleration [m/s^2].
+    header : dict
+        ``# key = value`` lines (numbers for :data:`NUMERIC_KEYS`, text otherwise).
+    source : str
+        File name, for messages.
+    """
+
+    t_s: np.ndarray
+    a_platform_ms2: np.ndarray
+    a_cabinet_ms2: np.ndarray
+    header: dict = field(default_factory=dict)
+    source: str = "<memory>"
+
+    @property
+    def time_step(self) -> float:
+        """Sampling interval [s]."""
+        return float((self.t_s[-1] - self.t_s[0]) / (self.t_s.size - 1))
+
+    def ground_motion(self) -> GroundMotion:
+        """The platform acceleration as a GroundMotion (piecewise linear) [m/s^2]."""
+        return GroundMotion(self.a_platform_ms2, self.time_step, start_time=float(self.t_s[0]),
+                            source=self.source, format="shaketable-csv")
+
+
+def _header_value(path, lineno, key, text):
+    if key not in NUMERIC_KEYS:
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(f"{path}:{lineno}: header {key} must be a number, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise InputError(f"{path}:{lineno}: header {key} must be finite and > 0, got {text}")
+    return value
+
+
+def read_shaketable_csv(path: str | Path) -> ShakeTableRecord:
+    """Read a shake-table file (format in the module docstring); bad input is InputError."""
+    path = Path(path)
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: cannot read ({exc})") from None
+    header, names, rows, linenos = {}, None, [], []
+    for lineno, line in enumerate(lines, start=1):
+        text = line.strip()
+        if not text:
+            continue
+        if text.startswith("#"):
+            key, _, value = text[1:].partition("=")
+            key = key.strip()
+            if value.strip() and key.isidentifier():
+                header[key] = _header_value(path, lineno, key, value.split("  ")[0].strip()
+                                            if key in NUMERIC_KEYS else value.strip())
+            continue
+        if names is None:
+            names = [n.strip() for n in text.split(",")]
+            missing = [c for c in COLUMNS if c not in names]
+            if missing:
+                raise InputError(f"{path}:{lineno}: missing column(s) {', '.join(missing)} "
+                                 f"(need {','.join(COLUMNS)})")
+            continue
+        cells = text.split(",")
+        if len(cells) != len(names):
+            raise InputError(f"{path}:{lineno}: {len(cells)} values, expected {len(names)}")
+        row = []
+        for name, cell in zip(names, cells):
+            try:
+                value = float(cell)
+            except ValueError:
+                raise InputError(f"{path}:{lineno}: column {name}: not a number: "
+                                 f"{cell.strip()!r}") from None
+            if not math.isfinite(value):
+                raise InputError(f"{path}:{lineno}: column {name}: non-finite value {cell.strip()}")
+            row.append(value)
+        rows.append(row)
+        linenos.append(lineno)
+    if names is None or len(rows) < 3:
+        raise InputError(f"{path}: fewer than 3 data rows")
+    data = np.asarray(rows)
+    cols = {c: data[:, names.index(c)] for c in COLUMNS}
+    bad = np.flatnonzero(np.diff(cols["t_s"]) <= 0)
+    if bad.size:
+        raise InputError(f"{path}:{linenos[bad[0] + 1]}: column t_s: time is not strictly increasing")
+    try:
+        check_uniform(cols["t_s"])
+    except ValueError:
+        dt = np.diff(cols["t_s"])
+        k = int(np.argmax(np.abs(dt - np.median(dt))))
+        raise InputError(f"{path}:{linenos[k + 1]}: column t_s: sampling is not uniform "
+                         f"(step {dt[k]:g} s, median {np.median(dt):g} s)") from None
+    return ShakeTableRecord(**cols, header=header, source=str(path))
+
+
+def write_shaketable_csv(path: str | Path, record: ShakeTableRecord) -> None:
+    """Write ``record`` in the layout :func:`read_shaketable_csv` reads."""
+    lines = ["# cabiso shake-table test: platform and cabinet accelerometers"]
+    lines += [f"# {key} = {value!r}" if isinstance(value, float) else f"# {key} = {value}"
+              for key, value in record.header.items()]
+    lines.append(",".join(COLUMNS))
+    data = np.column_stack([getattr(record, c) for c in COLUMNS])
+    body = "\n".join(",".join(f"{v:.12g}" for v in row) for row in data)
+    Path(path).write_text("\n".join(lines) + "\n" + body + "\n", encoding="utf-8")
+
+
+@dataclass(frozen=True)
+class ShakeTableTest:
+    """The synchronous components of one test (module docstring).
+
+    Attributes
+    ----------
+    source : str
+        File name.
+    frequency_hz : float
+        Estimated forcing frequency [Hz].
+    nominal_frequency_hz, nominal_amplitude_m : float
+        From the header (nan when absent) [Hz], [m].
+    platform, cabinet : HarmonicFit
+        Fits over the analysis window [m/s^2].
+    window : tuple of float
+        First and last sample time of the analysis window [s].
+    acceleration_ratio : float
+        a_c / a_g of the synchronous components [-] (Fig. 17).
+    phase_rad : float
+        arg(P_1 cabinet / P_1 platform) [rad].
+    ratio_spread : float
+        Relative difference of the ratio over the two halves of the window [-].
+    """
+
+    source: str
+    frequency_hz: float
+    nominal_frequency_hz: float
+    nominal_amplitude_m: float
+    platform: HarmonicFit
+    cabinet: HarmonicFit
+    window: tuple
+    acceleration_ratio: float
+    phase_rad: float
+    ratio_spread: float
+
+    @property
+    def platform_acceleration_ms2(self) -> float:
+        """|P_1| of the platform acceleration [m/s^2]."""
+        return self.platform.amplitude
+
+    @property
+    def cabinet_acceleration_ms2(self) -> float:
+        """|P_1| of the cabinet acceleration [m/s^2]."""
+        return self.cabinet.amplitude
+
+    @property
+    def platform_displacement_m(self) -> float:
+        """Fundamental platform displacement amplitude |P_1| / omega^2 [m]."""
+        return self.platform.amplitude / (2 * math.pi * self.frequency_hz) ** 2
+
+    @property
+    def amplitude_m(self) -> float:
+        """The nominal amplitude when the header gives it, else the estimated one [m]."""
+        if math.isfinite(self.nominal_amplitude_m):
+            return self.nominal_amplitude_m
+        return self.platform_displacement_m
+
+    def as_dict(self) -> dict:
+        """JSON-ready summary (units in the keys)."""
+        return {"file": self.source, "frequency_hz": self.frequency_hz,
+                "nominal_frequency_hz": self.nominal_frequency_hz,
+                "amplitude_m": self.amplitude_m,
+                "platform_displacement_m": self.platform_displacement_m,
+                "platform_acceleration_ms2": self.platform_acceleration_ms2,
+                "cabinet_acceleration_ms2": self.cabinet_acceleration_ms2,
+                "acceleration_ratio": self.acceleration_ratio, "phase_rad": self.phase_rad,
+                "platform_distortion": self.platform.distortion(),
+                "ratio_spread": self.ratio_spread,
+                "window_s": [float(self.window[0]), float(self.window[1])],
+                "samples": self.cabinet.samples}
+
+
+def analysis_window(record: ShakeTableRecord, frequency_hz: float,
+                    skip_cycles: float = DEFAULT_SKIP_CYCLES) -> tuple[int, int]:
+    """Sample range (start, stop) of the whole cycles after ``skip_cycles`` [-]."""
+    dt = record.time_step
+    per_cycle = 1.0 / (frequency_hz * dt)          # samples per cycle, not an integer
+    total = record.t_s.size / per_cycle
+    cycles = int(math.floor(total - skip_cycles + 1e-9))
+    if cycles < 2:
+        raise InputError(f"{record.source}: only {total:.3g} cycles at {frequency_hz:.4g} Hz; "
+                         f"need {skip_cycles:g} start-up cycles plus 2 whole cycles")
+    start = record.t_s.size - int(round(cycles * per_cycle))
+    return start, record.t_s.size
+
+
+def analyse_shaketable(record: ShakeTableRecord, *, harmonics: int = DEFAULT_HARMONICS,
+                       skip_cycles: float = DEFAULT_SKIP_CYCLES) -> ShakeTableTest:
+    """Forcing frequency, synchronous components and their ratio (module docstring)."""
+    nominal_f = record.header.get("frequency_hz", math.nan)
+    fmin = 0.5 * nominal_f if math.isfinite(nominal_f) else None
+    fmax = 1.5 * nominal_f if math.isfinite(nominal_f) else None
+    try:
+        first = estimate_frequency(record.t_s, record.a_platform_ms2, fmin_hz=fmin,
+                                   fmax_hz=fmax, harmonics=harmonics)
+    except ValueError as exc:
+        raise InputError(f"{record.source}: cannot estimate the forcing frequency ({exc})") from None
+    start, stop = analysis_window(record, first.frequency_hz, skip_cycles)
+    t = record.t_s[start:stop]
+    # estimate again on the steady window only (the start-up ramp biases the first one)
+    plat = estimate_frequency(t, record.a_platform_ms2[start:stop],
+                              fmin_hz=0.5 * first.frequency_hz, fmax_hz=1.5 * first.frequency_hz,
+                              harmonics=harmonics)
+    f = plat.frequency_hz
+    cab = fit_harmonics(t, record.a_cabinet_ms2[start:stop], f, harmonics)
+    half = (stop - start) // 2
+    halves = [abs(fit_harmonics(t[s], record.a_cabinet_ms2[start:stop][s], f, harmonics).phasors[0])
+              / abs(fit_harmonics(t[s], record.a_platform_ms2[start:stop][s], f, harmonics).phasors[0])
+              for s in (slice(0, half), slice(half, None))]
+    ratio = cab.amplitude / plat.amplitude
+    return ShakeTableTest(
+        source=record.source, frequency_hz=f, nominal_frequency_hz=float(nominal_f),
+        nominal_amplitude_m=float(record.header.get("amplitude_m", math.nan)),
+        platform=plat, cabinet=cab, window=(float(t[0]), float(t[-1])),
+        acceleration_ratio=ratio, phase_rad=float(np.angle(cab.phasors[0] / plat.phasors[0])),
+        ratio_spread=abs(halves[0] - halves[1]) / ratio)
+
+
+@dataclass(frozen=True)
+class ModelComparison:
+    """The model driven by the measured platform acceleration (Fig. 19).
+
+    Attributes
+    ----------
+    test : ShakeTableTest
+        The measured analysis.
+    response : cabiso.simulation.Response
+        The model's response at the record's sample times.
+    nrmse, nrmse_full : float
+        NRMSE of the cabinet acceleration over the analysis window and the record [-].
+    model_acceleration_ratio : float
+        The model's synchronous ratio over the same window and frequency [-].
+    """
+
+    test: ShakeTableTest
+    response: object
+    measured_ms2: np.ndarray
+    nrmse: float
+    nrmse_full: float
+    model_acceleration_ratio: float
+
+    def as_dict(self) -> dict:
+        """JSON-ready summary."""
+        return {"nrmse": self.nrmse, "nrmse_full": self.nrmse_full,
+                "model_acceleration_ratio": self.model_acceleration_ratio,
+                "model_peak_relative_displacement_m": self.response.peak_relative_displacement}
+
+
+def _nrmse(model, measured) -> float:
+    span = float(np.max(measured) - np.min(measured))
+    return float(np.sqrt(np.mean((model - measured) ** 2)) / span) if span > 0 else math.nan
+
+
+def compare_with_model(record: ShakeTableRecord, cabinet: Cabinet, test: ShakeTableTest | None = None,
+                       *, rtol: float = 1e-8, atol: float = 1e-10,
+                       harmonics: int = DEFAULT_HARMONICS) -> ModelComparison:
+    """Drive ``cabinet`` with the measured platform acceleration and compare (module docstring)."""
+    if test is None:
+        test = analyse_shaketable(record, harmonics=harmonics)
+    response = simulate(cabinet, record.ground_motion(), rtol=rtol, atol=atol,
+                        output_times=record.t_s)
+    model = response.absolute_acceleration
+    window = (record.t_s >= test.window[0]) & (record.t_s <= test.window[1])
+    fit = fit_harmonics(record.t_s[window], model[window], test.frequency_hz, test.cabinet.phasors.size)
+    return ModelComparison(
+        test=test, response=response, measured_ms2=record.a_cabinet_ms2,
+        nrmse=_nrmse(model[window], record.a_cabinet_ms2[window]),
+        nrmse_full=_nrmse(model, record.a_cabinet_ms2),
+        model_acceleration_ratio=fit.amplitude / test.platform.amplitude)
+
+
+def experimental_curves(tests, resolution_m: float = 5e-4) -> list[dict]:
+    """Group tests by amplitude (nominal, or estimated to ``resolution_m`` [m]) into curves.
+
+    Returns a list (increasing amplitude) of dicts with ``amplitude_m``, and arrays in
+    increasing frequency: ``frequency_hz``, ``acceleration_ratio``, ``phase_rad`` and
+    the ``files``; ``model_acceleration_ratio`` too when the items are
+    :class:`ModelComparison` objects.
+    """
+    groups: dict = {}
+    for item in tests:
+        test = item.test if isinstance(item, ModelComparison) else item
+        key = round(test.amplitude_m / resolution_m) * resolution_m \
+            if not math.isfinite(test.nominal_amplitude_m) else test.nominal_amplitude_m
+        groups.setdefault(float(key), []).append(item)
+    curves = []
+    for amp in sorted(groups):
+        items = sorted(groups[amp], key=lambda it: (it.test if isinstance(it, ModelComparison)
+                                                    else it).frequency_hz)
+        tests_ = [it.test if isinstance(it, ModelComparison) else it for it in items]
+        curve = {"amplitude_m": amp,
+                 "frequency_hz": np.array([t.frequency_hz for t in tests_]),
+                 "acceleration_ratio": np.array([t.acceleration_ratio for t in tests_]),
+                 "phase_rad": np.array([t.phase_rad for t in tests_]),
+                 "files": [t.source for t in tests_]}
+        if all(isinstance(it, ModelComparison) for it in items):
+            curve["model_acceleration_ratio"] = np.array([it.model_acceleration_ratio
+                                                          for it in items])
+            curve["nrmse"] = np.array([it.nrmse for it in items])
+        curves.append(curve)
+    return curves
+
+
+def _smoothstep(s):
+    """Quintic ramp 10 s^3 - 15 s^4 + 6 s^5 and its first two derivatives, s in [0, 1]."""
+    s = np.clip(s, 0.0, 1.0)
+    return (10 * s**3 - 15 * s**4 + 6 * s**5, 30 * s**2 - 60 * s**3 + 30 * s**4,
+            60 * s - 180 * s**2 + 120 * s**3)
+
+
+def synthesize_shaketable_test(cabinet: Cabinet, amplitude_m: float, frequency_hz: float, *,
+                               cycles: int = 20, sample_rate_hz: float = 200.0,
+                               distortion: tuple = (0.03, 0.02), ramp_cycles: float = 2.0,
+                               noise_ms2: float = 0.01, seed: int = 0) -> ShakeTableRecord:
+    """A synthetic shake-table test: distorted platform motion, model cabinet, noise.
+
+    The platform displacement is x_p = -d_g e(t) sum_k h_k sin(k omega t + phi_k) with
+    h_1 = 1, phi_1 = 0, and for k = 2, 3 ... h_k = distortion[k-2] / k^2 (so
+    ``distortion`` gives the harmonic-to-fundamental ratios of the platform
+    *acceleration* in steady state) with phases phi_k drawn from ``seed``; e(t) is a
+    quintic ramp from 0 to 1 over ``ramp_cycles`` cycles, so the table starts at rest.
+    The platform acceleration is x_p'' sampled at ``sample_rate_hz``; the cabinet
+    acceleration is the model's response to it (piecewise linear between samples, from
+    rest); both accelerometers get Gaussian noise of standard deviation ``noise_ms2``.
+
+    Parameters
+    ----------
+    cabinet : Cabinet
+    amplitude_m, frequency_hz : float
+        Nominal platform amplitude d_g [m] and frequency [Hz].
+    cycles : int
+        Test length in cycles [-].
+    sample_rate_hz : float
+        Sample rate [Hz] (need not give a whole number of samples per cycle).
+    distortion : tuple of float
+        Acceleration harmonic ratios of harmonics 2, 3, ... [-].
+    ramp_cycles : float
+        Start-up ramp length [cycles].
+    noise_ms2 : float
+        Accelerometer noise standard deviation [m/s^2].
+    seed : int
+        Seed of the harmonic phases and the noise.
+    """
+    rng = np.random.default_rng(seed)
+    omega = 2 * math.pi * frequency_hz
+    t = np.arange(int(math.floor(cycles / frequency_hz * sample_rate_hz)) + 1) / sample_rate_hz
+    x = np.zeros_like(t)
+    v = np.zeros_like(t)
+    a = np.zeros_like(t)
+    terms = [(1, 1.0, 0.0)] + [(k, r / k**2, rng.uniform(0, 2 * math.pi))
+                               for k, r in enumerate(distortion, start=2)]
+    for k, h, phi in terms:
+        arg = k * omega * t + phi
+        x += -amplitude_m * h * np.sin(arg)
+        v += -amplitude_m * h * k * omega * np.cos(arg)
+        a += amplitude_m * h * (k * omega) ** 2 * np.sin(arg)
+    ramp_s = ramp_cycles / frequency_hz
+    e, de, dde = _smoothstep(t / ramp_s) if ramp_s > 0 else (np.ones_like(t), 0 * t, 0 * t)
+    platform = dde / ramp_s**2 * x + 2 * de / ramp_s * v + e * a if ramp_s > 0 else a
+    motion = GroundMotion(platform, 1.0 / sample_rate_hz, source="<synthetic>", format="synthetic")
+    cabinet_acc = simulate(cabinet, motion, output_times=t).absolute_acceleration
+    header = {"amplitude_m": float(amplitude_m), "frequency_hz": float(frequency_hz),
+              "synthetic": "true", "seed": str(seed), "noise_ms2": repr(float(noise_ms2)),
+              "distortion": " ".join(repr(float(r)) for r in distortion)}
+    return ShakeTableRecord(
+        t_s=t, a_platform_ms2=platform + rng.normal(0.0, noise_ms2, t.size),
+        a_cabinet_ms2=cabinet_acc + rng.normal(0.0, noise_ms2, t.size),
+        header=header, source="<synthetic>")
