@@ -1,0 +1,114 @@
+"""``cabiso sweep``: stepped-sine transmissibility curves of the cabinet (Figs. 20-21)."""
+
+from __future__ import annotations
+
+import math
+
+from . import common
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "sweep", help="stepped-sine transmissibility sweep (steady state, up/down)",
+        description="Stepped-sine sweep of the cabinet model: at each frequency the cabinet "
+                    "runs to a detected steady state and the fundamental harmonic of the "
+                    "last cycle gives d_c/d_g, a_c/a_g and T_a = d_c w^2/d_g. Up and down "
+                    "sweeps carry the state from one frequency to the next (jumps of a "
+                    "hardening system); 'none' runs independent points from rest.")
+    level = p.add_mutually_exclusive_group()
+    level.add_argument("--amplitude", type=common.positive, nargs="+", metavar="M",
+                       help="ground displacement amplitudes d_g [m] (default 0.005 0.01)")
+    level.add_argument("--acceleration-amplitude", type=common.positive, nargs="+",
+                       metavar="MS2", help="ground acceleration amplitudes a_g [m/s^2] "
+                                           "(instead of --amplitude)")
+    p.add_argument("--fmin", type=common.positive, default=0.5, help="lowest frequency [Hz] (0.5)")
+    p.add_argument("--fmax", type=common.positive, default=5.0, help="highest frequency [Hz] (5)")
+    p.add_argument("--df", type=common.positive, default=0.05, help="frequency step [Hz] (0.05)")
+    p.add_argument("--direction", choices=("up", "down", "both", "none"), default="up",
+                   help="continuation direction; 'both' flags disagreeing frequencies; "
+                        "'none' = independent points from rest (default up)")
+    p.add_argument("--tolerance", type=common.positive, default=1e-5,
+                   help="steady-state tolerance on the fundamental, relative (1e-5)")
+    p.add_argument("--max-cycles", type=common.positive_int, default=600,
+                   help="most cycles per frequency (600)")
+    p.add_argument("--samples-per-cycle", type=common.positive_int, default=64,
+                   help="output samples per cycle, the DFT length (64)")
+    p.add_argument("--no-refine", action="store_true",
+                   help="grid estimates only (parabola / linear interpolation), no extra points")
+    p.add_argument("--workers", type=common.positive_int, help="threads (default: all CPUs)")
+    common.add_common(p, out_help="folder for one CSV per curve and the figures")
+    p.set_defaults(func=run)
+
+
+def _name(curve) -> str:
+    if curve.amplitude_m is not None:
+        level = f"{1e3 * curve.amplitude_m:g}mm"
+    else:
+        level = f"{curve.acceleration_ms2:g}ms2"
+    return f"sweep_{level}_{curve.direction}".replace(".", "p")
+
+
+def run(args) -> int:
+    from ..analysis.transmissibility import SteadyStateOptions, frequency_grid, sweep
+    from ..errors import InputError
+
+    if args.fmax < args.fmin:
+        raise InputError(f"--fmax ({args.fmax:g}) must be >= --fmin ({args.fmin:g})")
+    if (args.fmax - args.fmin) / args.df > 10000:
+        raise InputError(f"--df {args.df:g} gives more than 10000 frequencies")
+    if args.samples_per_cycle < 8:
+        raise InputError(f"--samples-per-cycle must be >= 8, got {args.samples_per_cycle}")
+    if args.max_cycles < 6:
+        raise InputError(f"--max-cycles must be >= 6, got {args.max_cycles}")
+    if args.out is not None:
+        common.check_out_dir(args.out)
+    cabinet = common.cabinet_from_args(args)
+    amplitudes = None if args.acceleration_amplitude else (args.amplitude or [0.005, 0.01])
+    freqs = frequency_grid(args.fmin, args.fmax, args.df)
+    options = SteadyStateOptions(samples_per_cycle=args.samples_per_cycle,
+                                 tolerance=args.tolerance, max_cycles=args.max_cycles)
+    result = sweep(cabinet, freqs, amplitudes, accelerations_ms2=args.acceleration_amplitude,
+                   direction=args.direction, options=options, refine=not args.no_refine,
+                   workers=args.workers, progress="sweep curves")
+
+    with common.output_dir(args.out) as out:
+        if out is not None:
+            for curve in result.curves:
+                common.write_csv(out / f"{_name(curve)}.csv", curve.columns())
+            _figures(out, result, cabinet)
+
+    data = result.as_dict()
+    if args.out is not None:
+        data["out"] = str(args.out)
+    lines = [f"{freqs.size} frequencies {freqs[0]:g}-{freqs[-1]:g} Hz, "
+             f"cabinet {cabinet.mass:g} kg on {cabinet.isolators} isolators"]
+    for c in result.curves:
+        iso = f"{c.isolation_hz:.4g} Hz" if math.isfinite(c.isolation_hz) else "not reached"
+        lines.append(f"{c.label}: resonance {c.resonance_hz:.4g} Hz, peak T "
+                     f"{c.peak_transmissibility:.4g}, isolation above {iso}"
+                     + ("" if c.all_steady else
+                        f"; steady state NOT reached at {sum(not p.steady_state for p in c.points)}"
+                        " frequencies")
+                     + (f"; up/down disagree at {len(c.disagreeing_hz)} frequencies "
+                        f"({c.disagreeing_hz[0]:g}-{c.disagreeing_hz[-1]:g} Hz)"
+                        if c.disagreeing_hz and c.direction == "up" else ""))
+    if args.out:
+        lines.append(f"wrote {args.out}/ (CSV per curve, transmissibility.png, "
+                     "acceleration_displacement_ratio.png)")
+    common.emit(args, data, "\n".join(lines))
+    return 0
+
+
+def _figures(out, result, cabinet):
+    from ..plotting import figure, save
+    from ..plotting.frequency import plot_curves
+
+    title = f"cabinet {cabinet.mass:g} kg on {cabinet.isolators} isolators"
+    for name, quantity, fig_no in (("transmissibility", "displacement_transmissibility", 20),
+                                   ("acceleration_displacement_ratio",
+                                    "acceleration_displacement_ratio", 21)):
+        fig, ax = figure()
+        plot_curves(ax, result.curves, quantity)
+        ax.legend(fontsize="x-small")
+        ax.set_title(f"{title} (cf. Fig. {fig_no})", fontsize="medium")
+        save(fig, out / f"{name}.png")
