@@ -126,11 +126,13 @@ def main():
     print(f"OpenSees step used: {dt_os:g} s (" + ("meets" if reached else
           "closest to; never meets") + f" {100 * ACCURACY:g} % at SF "
           + ", ".join(f"{s:g}" for s in STEP_SCALES) + ")")
-    small = motion.scaled(CHECK_SCALES[0])
-    print(f"SF {CHECK_SCALES[0]:g}, OpenSees step {dt_os:g} s, error against friction "
-          "regularisation (ElasticPP yield): " + ", ".join(
-              f"{fy:g} m: {np.max(np.abs(simulate_opensees(cabinet, small, dt_os, friction_yield=fy)['d_m'])) / ref[CHECK_SCALES[0]] - 1:.2e}"  # noqa: E501
-              for fy in FRICTION_YIELDS) + "\n")
+    small, ref_small = motion.scaled(CHECK_SCALES[0]), ref[CHECK_SCALES[0]]
+    errors = []
+    for fy in FRICTION_YIELDS:
+        out = simulate_opensees(cabinet, small, dt_os, friction_yield=fy)
+        errors.append(f"{fy:g} m: {np.max(np.abs(out['d_m'])) / ref_small - 1:.2e}")
+    print(f"SF {CHECK_SCALES[0]:g}, OpenSees step {dt_os:g} s, error against the friction "
+          f"regularisation (ElasticPP yield): {', '.join(errors)}\n")
 
     t_api1, _ = timed(lambda: seismic_response(cabinet, motion, SCALES, spectra=False,
                                                free_vibration=0.0, workers=1))
