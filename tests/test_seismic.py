@@ -181,3 +181,21 @@ def test_stroke_flag_flips_at_the_peak(sturno270):
 def test_bad_arguments_are_input_errors(synthetic, kwargs, text):
     with pytest.raises(InputError, match=text):
         seismic_response(Cabinet(), synthetic, **kwargs)
+
+
+def test_residual_is_read_at_rest_and_stays(synthetic):
+    # After the record the BTUs stick (spring force below n f_r N) and, with no input,
+    # stay stuck: a longer tail changes nothing. A frictionless linear cabinet never
+    # sticks, and its residual decays with the tail.
+    short = seismic_response(Cabinet(), synthetic, (1.0,), spectra=False).runs[0]
+    long = seismic_response(Cabinet(), synthetic, (1.0,), spectra=False,
+                            free_vibration=15.0).runs[0]
+    assert short.at_rest and long.at_rest
+    assert long.residual_displacement_m == short.residual_displacement_m
+    assert short.residual_displacement_m != 0.0
+    lin = linear_cabinet(1.0, 0.05)
+    r0 = seismic_response(lin, synthetic, (1.0,), spectra=False, free_vibration=0.0).runs[0]
+    r1 = seismic_response(lin, synthetic, (1.0,), spectra=False, free_vibration=20.0).runs[0]
+    assert not r1.at_rest
+    bound = 1e-2 * r0.peak_relative_displacement_m
+    assert abs(r0.residual_displacement_m) > bound > abs(r1.residual_displacement_m)
