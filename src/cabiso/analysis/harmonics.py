@@ -170,9 +170,21 @@ def _design(t, frequency_hz, harmonics):
     return np.column_stack(cols)
 
 
+def _least_squares(design, x):
+    """Coefficients minimising |design c - x|: column-scaled normal equations.
+
+    The columns here (a constant, cosines and sines over at least a cycle) are nearly
+    orthogonal, so the normal equations lose nothing; they avoid LAPACK's SVD driver,
+    which multi-threaded BLAS makes slow for these tall, thin matrices.
+    """
+    scale = np.sqrt(np.einsum("ij,ij->j", design, design))
+    scaled = design / scale
+    return np.linalg.solve(scaled.T @ scaled, scaled.T @ x) / scale
+
+
 def _solve(t, x, frequency_hz, harmonics):
     design = _design(t, frequency_hz, harmonics)
-    coef, *_ = np.linalg.lstsq(design, x, rcond=None)
+    coef = _least_squares(design, x)
     residual = x - design @ coef
     return coef, float(residual @ residual)
 
@@ -280,14 +292,14 @@ def _gauss_newton(t, x, frequency_hz, harmonics, iterations=8):
     tc = t - 0.5 * (t[0] + t[-1])
     for _ in range(iterations):
         design = _design(tc, frequency_hz, harmonics)
-        coef, *_ = np.linalg.lstsq(design, x, rcond=None)
+        coef = _least_squares(design, x)
         omega = 2 * math.pi * frequency_hz
         dmodel = np.zeros_like(tc)
         for k in range(1, harmonics + 1):
             a, b = coef[2 * k - 1], coef[2 * k]
             dmodel += 2 * math.pi * k * tc * (b * np.cos(k * omega * tc) - a * np.sin(k * omega * tc))
         jac = np.column_stack([design, dmodel])
-        step, *_ = np.linalg.lstsq(jac, x - design @ coef, rcond=None)
+        step = _least_squares(jac, x - design @ coef)
         frequency_hz += float(step[-1])
         if abs(step[-1]) <= 1e-15 * frequency_hz:
             break
