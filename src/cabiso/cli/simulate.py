@@ -1,0 +1,87 @@
+"""``cabiso simulate``: the cabinet's response to harmonic (Eq. 8-9) or recorded motion."""
+
+from __future__ import annotations
+
+from ..errors import InputError
+from ..motions.harmonic import HarmonicMotion
+from ..simulation import DEFAULT_ATOL, DEFAULT_RTOL, simulate
+from .common import (add_common, cabinet_from_args, emit, finite, message, output_dir,
+                     positive, write_csv)
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "simulate", help="response of the isolated cabinet to base motion",
+        description="Simulate the cabinet (Eq. 10) under a harmonic ground motion "
+                    "(Eq. 8-9), from rest relative to the ground, or under a record.")
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--amplitude", type=finite, metavar="M",
+                     help="ground displacement amplitude d_g [m]")
+    src.add_argument("--acceleration", type=finite, metavar="MS2",
+                     help="ground acceleration amplitude a_g [m/s^2] (Eq. 8)")
+    src.add_argument("--record", metavar="FILE", help="accelerogram file (any supported format)")
+    p.add_argument("--frequency", type=positive, metavar="HZ",
+                   help="forcing frequency f [Hz] (harmonic input)")
+    p.add_argument("--cycles", type=positive, default=20.0, help="harmonic cycles (default 20)")
+    p.add_argument("--scale", type=finite, default=1.0, help="record scale factor (default 1)")
+    p.add_argument("--dt", type=positive, metavar="S", help="record time step [s] (one-column files)")
+    p.add_argument("--units", help="record units: g, m/s2 or cm/s2 (one-column files)")
+    p.add_argument("--free-vibration", type=float, default=0.0, metavar="S",
+                   help="seconds of zero input after the motion (default 0)")
+    p.add_argument("--rtol", type=positive, default=DEFAULT_RTOL,
+                   help=f"relative tolerance (default {DEFAULT_RTOL:g})")
+    p.add_argument("--atol", type=positive, default=DEFAULT_ATOL,
+                   help=f"absolute tolerance on d [m], d' [m/s], w (default {DEFAULT_ATOL:g})")
+    add_common(p, out_help="folder for response.csv and response.png")
+    p.set_defaults(func=run)
+
+
+def _motion(args):
+    if args.record is not None:
+        from ..motions.formats import read_record
+        if args.frequency is not None:
+            raise InputError("--frequency goes with --amplitude or --acceleration, not --record")
+        motion = read_record(args.record, dt=args.dt, units=args.units)
+        return motion.scaled(args.scale) if args.scale != 1.0 else motion
+    if args.frequency is None:
+        raise InputError("harmonic input needs --frequency [Hz]")
+    if args.amplitude is not None:
+        return HarmonicMotion.from_displacement(args.amplitude, args.frequency, args.cycles)
+    return HarmonicMotion(args.acceleration, args.frequency, args.cycles)
+
+
+def run(args) -> int:
+    cabinet = cabinet_from_args(args)
+    motion = _motion(args)
+    if args.free_vibration < 0:
+        raise InputError(f"--free-vibration must be >= 0 [s], got {args.free_vibration:g}")
+    with output_dir(args.out) as out:
+        response = simulate(cabinet, motion, rtol=args.rtol, atol=args.atol,
+                            free_vibration=args.free_vibration)
+        summary = response.summary()
+        if isinstance(motion, HarmonicMotion):
+            data = {"input": {"kind": "harmonic", "frequency_hz": motion.frequency,
+                              "displacement_amplitude_m": motion.displacement_amplitude,
+                              "acceleration_amplitude_ms2": motion.acceleration_amplitude,
+                              "cycles": motion.cycles}}
+            title = (f"harmonic d_g = {1e3 * motion.displacement_amplitude:.3g} mm, "
+                     f"f = {motion.frequency:g} Hz")
+        else:
+            data = {"input": {"kind": "record", **motion.describe()}}
+            title = f"{motion.station} {motion.component}".strip() or motion.source
+        data.update(summary)
+        if out is not None:
+            from ..plotting import save
+            from ..plotting.response import response_figure
+            write_csv(out / "response.csv", response.columns())
+            save(response_figure(response, title), out / "response.png")
+            message(f"wrote response.csv, response.png to {args.out}")
+    emit(args, data,
+         f"peak relative displacement  {1e3 * summary['peak_relative_displacement_m']:.3f} mm"
+         f" (stroke {1e3 * summary['stroke_m']:.0f} mm"
+         f"{', EXCEEDED' if summary['stroke_exceeded'] else ''})\n"
+         f"peak absolute acceleration  {summary['peak_absolute_acceleration_ms2']:.4f} m/s^2\n"
+         f"peak isolator force         {summary['peak_isolator_force_n']:.3f} N\n"
+         f"residual displacement       {1e3 * summary['residual_displacement_m']:.3f} mm\n"
+         f"energy balance error        {summary['energy_balance_error']:.2e}")
+    return 0

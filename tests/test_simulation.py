@@ -1,0 +1,233 @@
+"""The engine against closed forms, an independent integration, and its own promises."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from cabiso import Cabinet, GroundMotion, HarmonicMotion, Isolator
+from cabiso.simulation import State, simulate
+
+G = 9.80665
+
+
+def linear_cabinet(ke=1000.0, sigma_v=90.0):
+    return Cabinet(isolator=Isolator(ke=ke, sigma_v=sigma_v))
+
+
+def broadband_motion(duration=10.0, dt=0.01, seed=7, pga=2.0):
+    """Band-limited noise (a sum of random sines 0.3-8 Hz) with a smooth envelope."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(0.0, duration, dt)
+    f = rng.uniform(0.3, 8.0, 40)
+    acc = np.sum(np.sin(2 * np.pi * f[:, None] * t + rng.uniform(0, 2 * np.pi, 40)[:, None]),
+                 axis=0)
+    acc *= np.sin(np.pi * t / duration) ** 2
+    return GroundMotion(acc * pga / np.max(np.abs(acc)), dt)
+
+
+# ---------------------------------------------------------------- closed forms ---
+
+@pytest.mark.parametrize("frequency", [0.4, 0.78, 1.5, 3.0])
+def test_linear_steady_state_equals_closed_form_transmissibility(frequency):
+    cab = linear_cabinet()
+    k, c, m = 4 * 1000.0, 4 * 90.0, cab.mass
+    omega = 2 * np.pi * frequency
+    # the transient decays as exp(-c t / 2m), about 1e-16 after 35 s
+    motion = HarmonicMotion.from_displacement(0.01, frequency, cycles=math.ceil(40 * frequency))
+    spc = 64
+    r = simulate(cab, motion, samples_per_cycle=spc, rtol=1e-11, atol=1e-14)
+    last = slice(-5 * spc - 1, -1)              # the last 5 whole cycles
+    x, t = r.absolute_displacement[last], r.time[last]
+    fundamental = 2 * np.abs(np.mean(x * np.exp(-1j * omega * t)))
+    closed = np.sqrt((k**2 + (c * omega) ** 2) / ((k - m * omega**2) ** 2 + (c * omega) ** 2))
+    assert fundamental / 0.01 == pytest.approx(closed, rel=1e-6)
+    # and the whole steady-state history, not only its amplitude
+    h = -m * motion.acceleration_amplitude / (k - m * omega**2 + 1j * c * omega)
+    d_exact = np.imag(h * np.exp(1j * omega * t))
+    assert np.max(np.abs(r.d[last] - d_exact)) < 1e-6 * np.max(np.abs(d_exact))
+
+
+# -------------------------------------------------- independent reference (scipy) ---
+
+def reference_solve_ivp(cabinet, ground_acc, t_end, t_eval):
+    """Eq. (10) without friction by scipy's DOP853 (rtol 1e-10) with d' = 0 events.
+
+    The hysteresis term |d'| is taken with the sign of the current segment, which
+    ends at each zero of d' (a terminal event); this code shares nothing with
+    cabiso's kernel but the equations.
+    """
+    iso, n, m = cabinet.isolator, cabinet.isolators, cabinet.mass
+    rho = iso.rho
+
+    def f(t, y, s):
+        d, v, w = y
+        force = iso.ke * d + iso.knl * d**3 + iso.sigma_v * v + iso.kw * w
+        return [v, -ground_acc(t) - n * force / m, rho * v * (1 - s * w)]
+
+    def at_rest(t, y, s):
+        return y[1]
+    at_rest.terminal = True
+
+    t, y, pieces = 0.0, np.zeros(3), []
+    s = 1.0 if -ground_acc(1e-9) > 0 else -1.0
+    while t < t_end:
+        at_rest.direction = -s               # d' leaving the segment's sign
+        sol = solve_ivp(f, (t, t_end), y, method="DOP853", rtol=1e-10, atol=1e-13,
+                        events=at_rest, args=(s,), dense_output=True)
+        pieces.append(sol)
+        if sol.status != 1:
+            break
+        t, y = sol.t_events[0][-1], sol.y_events[0][-1].copy()
+        y[1] = 0.0
+        s = 1.0 if f(t, y, s)[1] > 0 else -1.0
+        pieces[-1].t_stop = t
+    out = np.empty_like(t_eval)
+    bounds = [p.t[0] for p in pieces] + [t_end + 1]
+    for i, tq in enumerate(t_eval):
+        j = np.searchsorted(bounds, tq, side="right") - 1
+        out[i] = pieces[min(j, len(pieces) - 1)].sol(tq)[0]
+    return out
+
+
+def test_no_friction_harmonic_matches_solve_ivp():
+    cab = Cabinet(isolator=Isolator.wrs_btu(fr=0.0))
+    motion = HarmonicMotion.from_displacement(0.01, 1.2, cycles=8)
+    r = simulate(cab, motion, samples_per_cycle=50)
+    ref = reference_solve_ivp(cab, motion.acceleration, motion.duration, r.time)
+    assert np.max(np.abs(r.d - ref)) < 1e-7
+    assert r.stats["events"] > 10
+
+
+def test_no_friction_broadband_matches_solve_ivp():
+    cab = Cabinet(isolator=Isolator.wrs_btu(fr=0.0))
+    motion = broadband_motion(duration=8.0)
+    r = simulate(cab, motion)
+
+    def acc(t):
+        return np.interp(t, motion.time, motion.acceleration)
+    ref = reference_solve_ivp(cab, acc, motion.duration, r.time)
+    assert np.max(np.abs(r.d - ref)) < 1e-7
+    assert r.peak_relative_displacement > 1e-3
+
+
+# --------------------------------------------------------------------- friction ---
+
+def test_cabinet_below_friction_capacity_does_not_move():
+    cab = Cabinet()
+    motion = HarmonicMotion(0.99 * cab.isolator.fr * G, 2.0, cycles=5)
+    r = simulate(cab, motion)
+    assert np.all(r.d == 0.0) and np.all(r.v == 0.0) and np.all(r.mode == 0)
+    assert r.peak_relative_displacement == 0.0
+    # the BTUs carry the whole inertial demand as static friction
+    np.testing.assert_allclose(r.absolute_acceleration, r.ground_acceleration, atol=1e-12)
+
+
+def test_release_threshold_is_the_analytical_one():
+    cab = Cabinet()
+    threshold = cab.isolator.fr * G          # n f_r N / m_c with N = m_c g / n
+    below = simulate(cab, HarmonicMotion(threshold * (1 - 1e-9), 1.0, cycles=2))
+    above = simulate(cab, HarmonicMotion(threshold * (1 + 1e-6), 1.0, cycles=2))
+    assert below.peak_relative_displacement == 0.0
+    assert above.peak_relative_displacement > 0.0
+
+
+def test_release_time_is_where_demand_reaches_capacity():
+    cab = Cabinet()
+    ag, f = 0.2, 1.0
+    motion = HarmonicMotion(ag, f, cycles=0.5)
+    t_release = math.asin(cab.isolator.fr * G / ag) / (2 * np.pi * f)
+    t = np.array([t_release * (1 - 1e-7), t_release * (1 + 1e-7), 0.1])
+    r = simulate(cab, motion, output_times=t)
+    assert r.mode[0] == 0 and r.d[0] == 0.0
+    assert r.mode[1] == -1 and r.mode[2] == -1 and r.d[2] < 0
+
+
+def test_residual_displacement_is_a_static_equilibrium():
+    cab = Cabinet()
+    motion = broadband_motion(duration=10.0, pga=1.5)
+    r = simulate(cab, motion, free_vibration=20.0)
+    iso = cab.isolator
+    d, w = r.d[-1], r.w[-1]
+    assert r.mode[-1] == 0 and r.v[-1] == 0.0
+    assert abs(r.residual_displacement) > 0
+    spring = iso.ke * d + iso.knl * d**3 + iso.kw * w
+    assert abs(spring) <= iso.fr * cab.normal_load * (1 + 1e-9)
+    assert r.summary()["residual_displacement_m"] == d
+
+
+# ------------------------------------------------------------------ convergence ---
+
+def convergence_slope(cab, hs):
+    motion = HarmonicMotion.from_displacement(0.01, 1.0, cycles=6)
+    t_out = np.arange(0.0, motion.duration + 1e-12, motion.period / 4)
+    ref = simulate(cab, motion, rtol=1e-13, atol=1e-16, output_times=t_out)
+    errors = [np.max(np.abs(simulate(cab, motion, rtol=1e3, atol=1e3, output_times=t_out,
+                                     max_step=h).d - ref.d)) for h in hs]
+    return np.polyfit(np.log(hs), np.log(errors), 1)[0]
+
+
+def test_fixed_step_order_is_five_on_the_linear_cabinet():
+    slope = convergence_slope(linear_cabinet(), [1 / 32, 1 / 64, 1 / 128, 1 / 256])
+    assert 4.8 < slope < 5.3
+
+
+@pytest.mark.parametrize("fr", [0.0, 0.005])
+def test_events_and_stick_slip_do_not_lower_the_order(fr):
+    slope = convergence_slope(Cabinet(isolator=Isolator.wrs_btu(fr=fr)),
+                              [1 / 32, 1 / 64, 1 / 128, 1 / 256])
+    assert slope > 4.8
+
+
+def test_error_is_proportional_to_the_tolerance():
+    cab = Cabinet()
+    motion = HarmonicMotion.from_displacement(0.01, 1.0, cycles=6)
+    t_out = np.arange(0.0, motion.duration + 1e-12, motion.period / 4)
+    ref = simulate(cab, motion, rtol=1e-13, atol=1e-16, output_times=t_out)
+    tols = np.array([1e-6, 1e-7, 1e-8, 1e-9])
+    errors = [np.max(np.abs(simulate(cab, motion, rtol=tol, atol=tol * 1e-2,
+                                     output_times=t_out).d - ref.d)) for tol in tols]
+    slope = np.polyfit(np.log(tols), np.log(errors), 1)[0]
+    assert 0.8 < slope < 1.2
+
+
+# --------------------------------------------------------------- energy balance ---
+
+@pytest.mark.parametrize("amplitude, frequency", [(0.01, 1.0), (0.01, 2.0), (0.01, 3.0),
+                                                  (0.005, 1.0)])
+def test_energy_balance_closes_on_the_paper_harmonic_cases(amplitude, frequency):
+    r = simulate(Cabinet(), HarmonicMotion.from_displacement(amplitude, frequency, 20))
+    assert r.energy_balance_error < 1e-3
+    e = r.energy
+    assert e["friction"][-1] > 0 and e["viscous"][-1] > 0 and e["hysteretic_dissipated"][-1] > 0
+
+
+def test_energy_balance_closes_under_a_record(records_dir):
+    from cabiso import read_record
+    motion = read_record(records_dir / "irpinia1980_sturno" / "RSN292_ITALY_A-STU270.AT2")
+    for scale in (0.5, 1.0, 1.5):
+        r = simulate(Cabinet(), motion.scaled(scale))
+        assert r.energy_balance_error < 1e-3
+
+
+# --------------------------------------------------------------- continuation ---
+
+def test_continuing_from_a_state_equals_one_run():
+    cab = Cabinet()
+    motion = HarmonicMotion.from_displacement(0.01, 1.3, cycles=6)
+    t = np.linspace(0, motion.duration, 601)
+    whole = simulate(cab, motion, output_times=t)
+    first = simulate(cab, motion, output_times=t[:301])
+    second = simulate(cab, motion, output_times=t[300:], initial=first.final)
+    np.testing.assert_allclose(second.d, whole.d[300:], atol=1e-9)
+    assert isinstance(first.final, State)
+
+
+def test_outputs_are_consistent_with_the_equation_of_motion():
+    cab = Cabinet()
+    r = simulate(cab, HarmonicMotion.from_displacement(0.01, 2.0, 10))
+    # m x'' = -n F (Eq. 6); friction is the static reaction while stuck
+    np.testing.assert_allclose(cab.mass * r.absolute_acceleration, -4 * r.force, rtol=1e-12)
+    cols = r.columns()
+    assert {"t_s", "d_m", "v_ms", "a_abs_ms2", "force_n"} <= set(cols)
