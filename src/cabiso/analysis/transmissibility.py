@@ -13,7 +13,9 @@ the state where the last stopped. After each block the fundamental of the relati
 displacement is taken per cycle (:func:`cabiso.analysis.harmonics.cycle_fundamentals`,
 exact DFT bins: output times hold ``samples_per_cycle`` samples per cycle and the
 kernel steps onto them). The change from cycle to cycle, relative to the smaller of
-the relative and absolute displacement amplitudes, is Delta_j. A decaying transient
+the relative and absolute displacement amplitudes (but to no less than 1 % of d_g: a
+cabinet that friction nearly holds still moves by far less than the ground, and its
+relative motion needs no more than an absolute accuracy), is Delta_j. A decaying transient
 makes Delta_j geometric with ratio r, so the distance of the last cycle from the limit
 is about Delta r / (1 - r): the point is steady when that is below ``tolerance``, with
 r the larger of the last two ratios clipped to [0, 0.95] (so a change sitting at the
@@ -77,6 +79,8 @@ from .harmonics import cycle_fundamentals, second_derivative_fundamental
 DIRECTIONS = ("up", "down", "both", "none")
 #: Largest decay ratio per cycle assumed when extrapolating the transient [-].
 MAX_DECAY_RATIO = 0.95
+#: Smallest amplitude, as a fraction of d_g, that the steady-state changes are relative to [-].
+SCALE_FLOOR = 0.01
 
 
 @dataclass(frozen=True)
@@ -185,10 +189,10 @@ def _motion(frequency_hz, amplitude_m, acceleration_ms2, cycles):
 
 
 def _relative_changes(history, ground_m):
-    """Delta_j relative to min(|D_j|, |D_j + X_g|), X_g = i d_g."""
+    """Delta_j relative to max(min(|D_j|, |D_j + X_g|), SCALE_FLOOR d_g), X_g = i d_g."""
     d = np.asarray(history)
     scale = np.minimum(np.abs(d[1:]), np.abs(d[1:] + 1j * ground_m))
-    return np.abs(np.diff(d)) / np.maximum(scale, 1e-300)
+    return np.abs(np.diff(d)) / np.maximum(scale, SCALE_FLOOR * ground_m)
 
 
 def _distance_from_limit(changes) -> float:
