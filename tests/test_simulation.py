@@ -159,18 +159,19 @@ def test_residual_displacement_is_a_static_equilibrium():
 
 # ------------------------------------------------------------------ convergence ---
 
-def convergence_slope(cab, hs):
+def convergence_slope(cab, hs, method="dp5"):
     motion = HarmonicMotion.from_displacement(0.01, 1.0, cycles=6)
     t_out = np.arange(0.0, motion.duration + 1e-12, motion.period / 4)
     ref = simulate(cab, motion, rtol=1e-13, atol=1e-16, output_times=t_out)
     errors = [np.max(np.abs(simulate(cab, motion, rtol=1e3, atol=1e3, output_times=t_out,
-                                     max_step=h).d - ref.d)) for h in hs]
+                                     max_step=h, method=method).d - ref.d)) for h in hs]
     return np.polyfit(np.log(hs), np.log(errors), 1)[0]
 
 
-def test_fixed_step_order_is_five_on_the_linear_cabinet():
-    slope = convergence_slope(linear_cabinet(), [1 / 32, 1 / 64, 1 / 128, 1 / 256])
-    assert 4.8 < slope < 5.3
+@pytest.mark.parametrize("method, order", [("dp5", 5), ("bs3", 3)])
+def test_fixed_step_order_on_the_linear_cabinet(method, order):
+    slope = convergence_slope(linear_cabinet(), [1 / 32, 1 / 64, 1 / 128, 1 / 256], method)
+    assert order - 0.2 < slope < order + 0.3
 
 
 @pytest.mark.parametrize("fr", [0.0, 0.005])
@@ -187,7 +188,8 @@ def test_error_is_proportional_to_the_tolerance():
     ref = simulate(cab, motion, rtol=1e-13, atol=1e-16, output_times=t_out)
     tols = np.array([1e-6, 1e-7, 1e-8, 1e-9])
     errors = [np.max(np.abs(simulate(cab, motion, rtol=tol, atol=tol * 1e-2,
-                                     output_times=t_out).d - ref.d)) for tol in tols]
+                                     output_times=t_out, method="dp5").d - ref.d))
+              for tol in tols]
     slope = np.polyfit(np.log(tols), np.log(errors), 1)[0]
     assert 0.8 < slope < 1.2
 

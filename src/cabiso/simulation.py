@@ -23,6 +23,22 @@ from .system import Cabinet
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-10
 
+#: Integration methods by name: the kernel's code and the order of the solution.
+METHODS = {"dp5": (kernel.DP5, 5), "bs3": (kernel.BS3, 3)}
+
+#: With method="auto", tolerances at or above this use the cheaper 3rd-order pair.
+AUTO_BS3_RTOL = 1e-5
+
+
+def choose_method(method: str, rtol: float) -> int:
+    """The kernel code of ``method`` ('auto', 'dp5' or 'bs3') for tolerance ``rtol``."""
+    if method == "auto":
+        method = "bs3" if rtol >= AUTO_BS3_RTOL else "dp5"
+    try:
+        return METHODS[method][0]
+    except KeyError:
+        raise ValueError(f"unknown method {method!r}; use 'auto', 'dp5' or 'bs3'") from None
+
 
 class IntegrationError(RuntimeError):
     """The integrator could not reach the end (step too small, or too many steps)."""
@@ -252,7 +268,8 @@ def default_output_times(motion, samples_per_cycle: int = 200, free_vibration: f
 def simulate(cabinet: Cabinet, motion, *, rtol: float = DEFAULT_RTOL,
              atol: float = DEFAULT_ATOL, output_times=None, initial: State | None = None,
              samples_per_cycle: int = 200, free_vibration: float = 0.0,
-             max_step: float | None = None, max_steps: int = 50_000_000) -> Response:
+             max_step: float | None = None, max_steps: int = 50_000_000,
+             method: str = "auto") -> Response:
     """Response of ``cabinet`` to ``motion`` (a :class:`HarmonicMotion` or :class:`GroundMotion`).
 
     Parameters
@@ -279,6 +296,10 @@ def simulate(cabinet: Cabinet, motion, *, rtol: float = DEFAULT_RTOL,
     max_step : float, optional
         Largest step [s] (default: 1/16 of the forcing period; unbounded for records,
         whose steps end on every sample anyway).
+    method : {'auto', 'dp5', 'bs3'}
+        Runge-Kutta pair: Dormand-Prince 5(4), or Bogacki-Shampine 3(2), which costs
+        half as much per step. 'auto' takes BS3 when rtol >= 1e-5 (the steps are then
+        bounded by the record's samples or the output grid, not by accuracy).
 
     Raises
     ------
@@ -304,7 +325,8 @@ def simulate(cabinet: Cabinet, motion, *, rtol: float = DEFAULT_RTOL,
     out_s = np.empty(t_out.size, dtype=np.int8)
     stats = np.zeros(6, dtype=np.int64)
     y, _ = kernel.integrate(np.asarray(initial.y, dtype=np.float64), float(initial.time), t_out,
-                            gkind, gpar, gacc, p, float(rtol), float(atol), -1.0,
+                            gkind, gpar, gacc, p, choose_method(method, rtol),
+                            float(rtol), float(atol), -1.0,
                             float(max_step), int(max_steps), out_y, out_s, stats)
     if stats[4] != kernel.OK:
         reason = "step size collapsed" if stats[4] == kernel.STEP_TOO_SMALL else \

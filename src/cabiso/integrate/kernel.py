@@ -16,8 +16,10 @@ handled as events, never smeared:
 * recorded ground acceleration is piecewise linear: steps never cross a sample, so
   every step sees a smooth input.
 
-Between events the Dormand-Prince 5(4) pair (local extrapolation, order 5) runs under a
-mixed error test |err_i| <= atol + rtol |y_i| on d, d', w. Steps also end on every
+Between events an embedded Runge-Kutta pair with local extrapolation runs under a mixed
+error test |err_i| <= atol + rtol |y_i| on d, d', w: Dormand-Prince 5(4) (order 5), or
+Bogacki-Shampine 3(2) (order 3, half the work per step) where a loose tolerance makes
+the higher order wasted because the steps are bounded by the record's samples anyway. Steps also end on every
 requested output time, so outputs are step values, not interpolations.
 
 State vector y (length :data:`NSTATE`)::
@@ -43,6 +45,9 @@ import math
 import numpy as np
 from numba import njit
 
+#: LLVM fast-math flags that keep inf and NaN semantics (the kernel uses inf).
+_FAST = {"contract", "reassoc", "nsz", "arcp"}
+
 NSTATE = 7
 HARMONIC = 0
 SAMPLED = 1
@@ -64,8 +69,17 @@ B1, B3, B4, B5, B6 = 35 / 384, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84
 E1, E3, E4, E5, E6, E7 = (71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525,
                           -1 / 40)
 
+# Bogacki-Shampine 3(2) coefficients (Bogacki & Shampine 1989), FSAL like DP5.
+BS_B1, BS_B2, BS_B3 = 2 / 9, 1 / 3, 4 / 9
+BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 
-@njit(cache=True, nogil=True)
+#: Methods: (name, order of the propagated solution); the integer is the kernel's code.
+DP5 = 0
+BS3 = 1
+METHOD_ORDER = {DP5: 5, BS3: 3}
+
+
+@njit(cache=True, nogil=True, fastmath=_FAST)
 def ground_acceleration(t, gkind, gpar, gacc):
     """x_g''(t) [m/s^2]: harmonic, or linear interpolation of samples (0 outside)."""
     if gkind == HARMONIC:
@@ -81,7 +95,7 @@ def ground_acceleration(t, gkind, gpar, gacc):
     return gacc[k] + f * (gacc[k + 1] - gacc[k])
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath=_FAST)
 def next_breakpoint(t, gkind, gpar, gacc):
     """The first time after t where the ground input is not smooth (inf if none).
 
@@ -107,7 +121,7 @@ def next_breakpoint(t, gkind, gpar, gacc):
     return t0 + k * dt
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath=_FAST)
 def static_demand(t, d, w, p, gkind, gpar, gacc):
     """Force the friction must resist to keep d' = 0: -m x_g'' - n F_c(d, 0, w) [N]."""
     m, n = p[0], p[1]
@@ -115,14 +129,42 @@ def static_demand(t, d, w, p, gkind, gpar, gacc):
     return -m * ground_acceleration(t, gkind, gpar, gacc) - n * fc
 
 
-@njit(cache=True, nogil=True)
-def rhs(t, y, s, p, gkind, gpar, gacc, dy):
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def local_ground(t, gkind, gpar, gacc):
+    """(g0, g1) of the ground acceleration on the smooth piece that starts at t.
+
+    Harmonic: a_g sin(omega t) with (g0, g1) = (a_g, omega). Sampled: the linear piece
+    g0 + g1 t of the sample interval containing t (zero outside the record), so a
+    step, which never crosses a sample, evaluates no interpolation index.
+    """
+    if gkind == HARMONIC:
+        return gpar[0], gpar[1]
+    t0, dt = gpar[0], gpar[1]
+    n = gacc.shape[0]
+    x = (t - t0) / dt
+    if x < -1e-9 or x >= n - 1 - 1e-9:
+        return 0.0, 0.0
+    k = int(math.floor(x + 1e-9))
+    slope = (gacc[k + 1] - gacc[k]) / dt
+    return gacc[k] - slope * (t0 + k * dt), slope
+
+
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def local_acceleration(t, gkind, g0, g1):
+    """x_g''(t) [m/s^2] on the current smooth piece (see :func:`local_ground`)."""
+    if gkind == HARMONIC:
+        return g0 * math.sin(g1 * t)
+    return g0 + g1 * t
+
+
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def rhs(t, y, s, p, gkind, g0, g1, dy):
     """Time derivative of the state in sliding mode s = sgn(d') in {-1, +1}."""
     m, n = p[0], p[1]
     ke, knl, sv, kw, frn = p[2], p[3], p[4], p[5], p[6]
     A, beta, gamma, nexp = p[7], p[8], p[9], p[10]
     d, v, w = y[0], y[1], y[2]
-    ag = ground_acceleration(t, gkind, gpar, gacc)
+    ag = local_acceleration(t, gkind, g0, g1)
     fc = ke * d + knl * d * d * d + sv * v + kw * w
     dy[0] = v
     dy[1] = -ag - n * (fc + frn * s) / m
@@ -138,42 +180,67 @@ def rhs(t, y, s, p, gkind, gpar, gacc, dy):
     dy[6] = n * kw * w * v
 
 
-@njit(cache=True, nogil=True)
-def dp5_step(t, y, k1, h, s, p, gkind, gpar, gacc, ynew, k7, work):
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def dp5_step(t, y, k1, h, s, p, gkind, g0, g1, ynew, k7, k2, k3, k4, k5, k6, yt, err):
     """One Dormand-Prince step of size h from (t, y) with k1 = f(t, y).
 
-    Writes the 5th-order solution to ``ynew``, f(t+h, ynew) to ``k7`` and returns the
-    scaled error estimate's raw components in work[5] (difference vector).
+    Writes the 5th-order solution to ``ynew``, f(t+h, ynew) to ``k7`` and the
+    embedded error estimate to ``err``; k2..k6 and yt are scratch.
     """
     ns = y.shape[0]
-    k2, k3, k4, k5, k6, yt, err = (work[0], work[1], work[2], work[3], work[4], work[5],
-                                   work[6])
     for i in range(ns):
         yt[i] = y[i] + h * A21 * k1[i]
-    rhs(t + C2 * h, yt, s, p, gkind, gpar, gacc, k2)
+    rhs(t + C2 * h, yt, s, p, gkind, g0, g1, k2)
     for i in range(ns):
         yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i])
-    rhs(t + C3 * h, yt, s, p, gkind, gpar, gacc, k3)
+    rhs(t + C3 * h, yt, s, p, gkind, g0, g1, k3)
     for i in range(ns):
         yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i])
-    rhs(t + C4 * h, yt, s, p, gkind, gpar, gacc, k4)
+    rhs(t + C4 * h, yt, s, p, gkind, g0, g1, k4)
     for i in range(ns):
         yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
-    rhs(t + C5 * h, yt, s, p, gkind, gpar, gacc, k5)
+    rhs(t + C5 * h, yt, s, p, gkind, g0, g1, k5)
     for i in range(ns):
         yt[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i]
                             + A65 * k5[i])
-    rhs(t + h, yt, s, p, gkind, gpar, gacc, k6)
+    rhs(t + h, yt, s, p, gkind, g0, g1, k6)
     for i in range(ns):
         ynew[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i]
                               + B6 * k6[i])
-    rhs(t + h, ynew, s, p, gkind, gpar, gacc, k7)
+    rhs(t + h, ynew, s, p, gkind, g0, g1, k7)
     for i in range(ns):
         err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i]
                       + E7 * k7[i])
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def bs3_step(t, y, k1, h, s, p, gkind, g0, g1, ynew, k4, k2, k3, yt, err):
+    """One Bogacki-Shampine step (order 3, embedded order 2); arguments as dp5_step."""
+    ns = y.shape[0]
+    for i in range(ns):
+        yt[i] = y[i] + 0.5 * h * k1[i]
+    rhs(t + 0.5 * h, yt, s, p, gkind, g0, g1, k2)
+    for i in range(ns):
+        yt[i] = y[i] + 0.75 * h * k2[i]
+    rhs(t + 0.75 * h, yt, s, p, gkind, g0, g1, k3)
+    for i in range(ns):
+        ynew[i] = y[i] + h * (BS_B1 * k1[i] + BS_B2 * k2[i] + BS_B3 * k3[i])
+    rhs(t + h, ynew, s, p, gkind, g0, g1, k4)
+    for i in range(ns):
+        err[i] = h * (BS_E1 * k1[i] + BS_E2 * k2[i] + BS_E3 * k3[i] + BS_E4 * k4[i])
+
+
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1, ynew, klast, k2, k3, k4, k5, k6, yt,
+            err):
+    """One step of the chosen pair; ``klast`` receives f(t+h, ynew) (FSAL)."""
+    if method == BS3:
+        bs3_step(t, y, k1, h, s, p, gkind, g0, g1, ynew, klast, k2, k3, yt, err)
+    else:
+        dp5_step(t, y, k1, h, s, p, gkind, g0, g1, ynew, klast, k2, k3, k4, k5, k6, yt, err)
+
+
+@njit(cache=True, nogil=True, fastmath=_FAST)
 def error_norm(y, ynew, err, rtol, atol):
     """RMS of err / (atol + rtol max(|y|, |ynew|)) over d, d', w (energies excluded)."""
     acc = 0.0
@@ -183,7 +250,7 @@ def error_norm(y, ynew, err, rtol, atol):
     return math.sqrt(acc / 3.0)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath=_FAST)
 def slip_direction(t, y, p, gkind, gpar, gacc, s_old, tiny):
     """Mode after d' = 0 at time t: -1/+1 to slide that way, 0 to stick."""
     n = p[1]
@@ -202,7 +269,7 @@ def slip_direction(t, y, p, gkind, gpar, gacc, s_old, tiny):
     return -s_old if s_old != 0 else 1
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath=_FAST)
 def release_time(ta, tb, y, p, gkind, gpar, gacc):
     """First time in (ta, tb] where the static demand exceeds the friction capacity.
 
@@ -222,8 +289,8 @@ def release_time(ta, tb, y, p, gkind, gpar, gacc):
     return hi
 
 
-@njit(cache=True, nogil=True)
-def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_steps,
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax, max_steps,
               out_y, out_s, stats):
     """Integrate from (t0, y0) and store the state at every time of ``t_out``.
 
@@ -237,6 +304,8 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_ste
     gkind, gpar, gacc : ground input (see module docstring).
     p : float64[11]
         Parameters (module docstring).
+    method : int
+        DP5 (Dormand-Prince 5(4)) or BS3 (Bogacki-Shampine 3(2)).
     rtol, atol : float
         Relative and absolute tolerance on d [m], d' [m/s], w [-].
     h0, hmax : float
@@ -258,13 +327,15 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_ste
         Last step size [s], to continue with.
     """
     ns = NSTATE
+    expo = -1.0 / 3.0 if method == BS3 else -0.2
     y = y0.copy()
     ynew = np.empty(ns)
     yev = np.empty(ns)
     k1 = np.empty(ns)
     k7 = np.empty(ns)
     k7ev = np.empty(ns)
-    work = np.empty((7, ns))
+    k2, k3, k4, k5, k6 = np.empty(ns), np.empty(ns), np.empty(ns), np.empty(ns), np.empty(ns)
+    yt, err = np.empty(ns), np.empty(ns)
     t = t0
     tiny = 1e-12 * (p[0] * 1.0 + 1.0)
     for i in range(6):
@@ -278,8 +349,9 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_ste
     if s == 0:
         stats[3] += 1
     h = h0 if h0 > 0.0 else min(hmax, 1e-3)
+    g0, g1 = local_ground(t, gkind, gpar, gacc)
     if s != 0:
-        rhs(t, y, s, p, gkind, gpar, gacc, k1)
+        rhs(t, y, s, p, gkind, g0, g1, k1)
     nout = t_out.shape[0]
     iout = 0
     # outputs at t0 itself
@@ -294,6 +366,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_ste
             break
         t_target = t_out[iout]
         tb = next_breakpoint(t, gkind, gpar, gacc)
+        g0, g1 = local_ground(t, gkind, gpar, gacc)
         if s == 0:
             # ---- stuck: d' = 0 exactly, state frozen; look for the release ----
             t_end = t_target
@@ -309,7 +382,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_ste
                 s = slip_direction(t, y, p, gkind, gpar, gacc, 0, 0.0)
                 if s == 0:  # exactly at capacity: step past it
                     s = 1 if fa > 0 else -1
-                rhs(t, y, s, p, gkind, gpar, gacc, k1)
+                rhs(t, y, s, p, gkind, g0, g1, k1)
             else:
                 t = t_end
             stats[0] += 1
@@ -326,11 +399,12 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_ste
                 # already on the target (round-off): snap
                 t = t_end
             else:
-                dp5_step(t, y, k1, hh, s, p, gkind, gpar, gacc, ynew, k7, work)
-                errn = error_norm(y, ynew, work[6], rtol, atol)
+                rk_step(method, t, y, k1, hh, s, p, gkind, g0, g1, ynew, k7, k2, k3, k4, k5, k6,
+                        yt, err)
+                errn = error_norm(y, ynew, err, rtol, atol)
                 if errn > 1.0:
                     stats[1] += 1
-                    h = hh * max(0.2, 0.9 * errn ** -0.2)
+                    h = hh * max(0.2, 0.9 * errn ** expo)
                     if h < 1e-14 * max(1.0, abs(t)):
                         stats[4] = STEP_TOO_SMALL
                         break
@@ -359,7 +433,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_ste
                         if s == 0:
                             stats[3] += 1
                         else:
-                            rhs(t, y, s, p, gkind, gpar, gacc, k1)
+                            rhs(t, y, s, p, gkind, g0, g1, k1)
                         continue
                     h = 0.5 * hh
                     stats[1] += 1
@@ -376,7 +450,8 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_ste
                     if v1 < 0.0:
                         tau = hh * v0 / (v0 - v1)
                     for _ in range(60 if v1 < 0.0 else 0):
-                        dp5_step(t, y, k1, tau, s, p, gkind, gpar, gacc, yev, k7ev, work)
+                        rk_step(method, t, y, k1, tau, s, p, gkind, g0, g1, yev, k7ev, k2, k3,
+                                k4, k5, k6, yt, err)
                         fv = s * yev[1]
                         if abs(fv) <= vscale:
                             break
@@ -405,7 +480,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_ste
                     if s == 0:
                         stats[3] += 1
                     else:
-                        rhs(t, y, s, p, gkind, gpar, gacc, k1)
+                        rhs(t, y, s, p, gkind, g0, g1, k1)
                     h = max(hh, 1e-6)
                     continue
                 t = t_end if lands else t + hh
@@ -413,7 +488,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, rtol, atol, h0, hmax, max_ste
                     y[i] = ynew[i]
                     k1[i] = k7[i]
                 stats[0] += 1
-                fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** -0.2))
+                fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** expo))
                 h = hh * fac if not lands or fac < 1.0 else max(h, hh * fac)
         while iout < nout and t_out[iout] <= t:
             for i in range(ns):
