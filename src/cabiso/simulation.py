@@ -79,8 +79,6 @@ class Response:
         Relative displacement [m], relative velocity [m/s], hysteretic variable [-].
     mode : ndarray of int8
         -1 / +1 sliding in that direction, 0 stuck (d' = 0 exactly).
-    ground_acceleration : ndarray
-        x_g'' at the output times [m/s^2].
     cabinet, motion
         What was simulated.
     final : State
@@ -92,11 +90,18 @@ class Response:
     time: np.ndarray
     states: np.ndarray = field(repr=False)
     mode: np.ndarray = field(repr=False)
-    ground_acceleration: np.ndarray = field(repr=False)
     cabinet: Cabinet = field(repr=False)
     motion: object = field(repr=False)
     final: State = field(repr=False)
     stats: dict = field(default_factory=dict)
+
+    @cached_property
+    def ground_acceleration(self) -> np.ndarray:
+        """x_g'' at the output times [m/s^2] (zero outside a record)."""
+        if isinstance(self.motion, HarmonicMotion):
+            return self.motion.acceleration(self.time)
+        m = self.motion
+        return np.interp(self.time, m.time, m.acceleration, left=0.0, right=0.0)
 
     @property
     def d(self) -> np.ndarray:
@@ -332,13 +337,9 @@ def simulate(cabinet: Cabinet, motion, *, rtol: float = DEFAULT_RTOL,
         reason = "step size collapsed" if stats[4] == kernel.STEP_TOO_SMALL else \
             f"more than {max_steps} steps"
         raise IntegrationError(f"integration stopped early: {reason}")
-    if isinstance(motion, HarmonicMotion):
-        ag = motion.acceleration(t_out)
-    else:
-        ag = np.interp(t_out, motion.time, motion.acceleration, left=0.0, right=0.0)
     return Response(
-        time=t_out, states=out_y, mode=out_s, ground_acceleration=ag, cabinet=cabinet,
+        time=t_out, states=out_y, mode=out_s, cabinet=cabinet,
         motion=motion, final=State(float(t_out[-1]), y.copy()),
         stats={"steps": int(stats[0]), "rejected": int(stats[1]), "events": int(stats[2]),
-               "stick_phases": int(stats[3])})
+               "stick_phases": int(stats[3]), "event_iterations": int(stats[5])})
 

@@ -96,29 +96,17 @@ def ground_acceleration(t, gkind, gpar, gacc):
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
-def next_breakpoint(t, gkind, gpar, gacc):
-    """The first time after t where the ground input is not smooth (inf if none).
+def next_extremum(t, omega):
+    """The first time after t where sin(omega t) has an extremum [s].
 
-    Sampled input: the next sample time. Harmonic input: the next extremum of the
-    acceleration (used only while stuck, to bracket the release exactly).
+    While stuck, the static demand is monotonic between these, which brackets the
+    release exactly.
     """
-    if gkind == HARMONIC:
-        omega = gpar[1]
-        phase = omega * t - 0.5 * math.pi
-        k = math.floor(phase / math.pi) + 1.0
-        tb = (k * math.pi + 0.5 * math.pi) / omega
-        if tb <= t:
-            tb = ((k + 1.0) * math.pi + 0.5 * math.pi) / omega
-        return tb
-    t0, dt = gpar[0], gpar[1]
-    n = gacc.shape[0]
-    x = (t - t0) / dt
-    if x < 0.0:
-        return t0
-    k = math.floor(x + 1e-9) + 1.0
-    if k > n - 1:
-        return math.inf
-    return t0 + k * dt
+    k = math.floor((omega * t - 0.5 * math.pi) / math.pi) + 1.0
+    tb = (k * math.pi + 0.5 * math.pi) / omega
+    if tb <= t:
+        tb = ((k + 1.0) * math.pi + 0.5 * math.pi) / omega
+    return tb
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
@@ -131,22 +119,25 @@ def static_demand(t, d, w, p, gkind, gpar, gacc):
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
 def local_ground(t, gkind, gpar, gacc):
-    """(g0, g1) of the ground acceleration on the smooth piece that starts at t.
+    """The smooth piece of the ground input that starts at t: (g0, g1, t_break).
 
-    Harmonic: a_g sin(omega t) with (g0, g1) = (a_g, omega). Sampled: the linear piece
-    g0 + g1 t of the sample interval containing t (zero outside the record), so a
-    step, which never crosses a sample, evaluates no interpolation index.
+    Harmonic: a_g sin(omega t) with (g0, g1) = (a_g, omega), smooth everywhere
+    (t_break = inf). Sampled: the linear piece g0 + g1 t of the sample interval
+    containing t (zero outside the record), t_break its end; a step, which never
+    crosses a sample, then evaluates no interpolation index.
     """
     if gkind == HARMONIC:
-        return gpar[0], gpar[1]
+        return gpar[0], gpar[1], math.inf
     t0, dt = gpar[0], gpar[1]
     n = gacc.shape[0]
     x = (t - t0) / dt
-    if x < -1e-9 or x >= n - 1 - 1e-9:
-        return 0.0, 0.0
+    if x < -1e-9:
+        return 0.0, 0.0, t0
     k = int(math.floor(x + 1e-9))
+    if k >= n - 1:
+        return 0.0, 0.0, math.inf
     slope = (gacc[k + 1] - gacc[k]) / dt
-    return gacc[k] - slope * (t0 + k * dt), slope
+    return gacc[k] - slope * (t0 + k * dt), slope, t0 + (k + 1) * dt
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
@@ -158,86 +149,109 @@ def local_acceleration(t, gkind, g0, g1):
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
-def rhs(t, y, s, p, gkind, g0, g1, dy):
-    """Time derivative of the state in sliding mode s = sgn(d') in {-1, +1}."""
+def rhs(t, y, s, p, gkind, g0, g1):
+    """Time derivative of the state tuple y in sliding mode s = sgn(d') in {-1, +1}."""
     m, n = p[0], p[1]
     ke, knl, sv, kw, frn = p[2], p[3], p[4], p[5], p[6]
     A, beta, gamma, nexp = p[7], p[8], p[9], p[10]
     d, v, w = y[0], y[1], y[2]
     ag = local_acceleration(t, gkind, g0, g1)
     fc = ke * d + knl * d * d * d + sv * v + kw * w
-    dy[0] = v
-    dy[1] = -ag - n * (fc + frn * s) / m
     aw = abs(w)
     if nexp == 1.0:
-        dy[2] = v * (A - s * beta * w - gamma * aw)
+        dw = v * (A - s * beta * w - gamma * aw)
     else:
         wn1 = aw ** (nexp - 1.0)
-        dy[2] = v * (A - s * beta * wn1 * w - gamma * wn1 * aw)
-    dy[3] = -m * ag * v
-    dy[4] = n * sv * v * v
-    dy[5] = n * frn * s * v
-    dy[6] = n * kw * w * v
+        dw = v * (A - s * beta * wn1 * w - gamma * wn1 * aw)
+    return (v, -ag - n * (fc + frn * s) / m, dw,
+            -m * ag * v, n * sv * v * v, n * frn * s * v, n * kw * w * v)
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
-def dp5_step(t, y, k1, h, s, p, gkind, g0, g1, ynew, k7, k2, k3, k4, k5, k6, yt, err):
+def comb(y, h, c, k):
+    """y + h sum_j c[j] k[j] for state tuples (c: coefficients, k: slopes)."""
+    s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
+    for j in range(len(c)):
+        kj = k[j]
+        cj = c[j]
+        s0 += cj * kj[0]
+        s1 += cj * kj[1]
+        s2 += cj * kj[2]
+        s3 += cj * kj[3]
+        s4 += cj * kj[4]
+        s5 += cj * kj[5]
+        s6 += cj * kj[6]
+    return (y[0] + h * s0, y[1] + h * s1, y[2] + h * s2, y[3] + h * s3, y[4] + h * s4,
+            y[5] + h * s5, y[6] + h * s6)
+
+
+ZERO = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def dp5_step(t, y, k1, h, s, p, gkind, g0, g1):
     """One Dormand-Prince step of size h from (t, y) with k1 = f(t, y).
 
-    Writes the 5th-order solution to ``ynew``, f(t+h, ynew) to ``k7`` and the
-    embedded error estimate to ``err``; k2..k6 and yt are scratch.
+    Returns (the 5th-order solution, f at it (FSAL), the embedded error estimate).
     """
-    ns = y.shape[0]
-    for i in range(ns):
-        yt[i] = y[i] + h * A21 * k1[i]
-    rhs(t + C2 * h, yt, s, p, gkind, g0, g1, k2)
-    for i in range(ns):
-        yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i])
-    rhs(t + C3 * h, yt, s, p, gkind, g0, g1, k3)
-    for i in range(ns):
-        yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i])
-    rhs(t + C4 * h, yt, s, p, gkind, g0, g1, k4)
-    for i in range(ns):
-        yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
-    rhs(t + C5 * h, yt, s, p, gkind, g0, g1, k5)
-    for i in range(ns):
-        yt[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i]
-                            + A65 * k5[i])
-    rhs(t + h, yt, s, p, gkind, g0, g1, k6)
-    for i in range(ns):
-        ynew[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i]
-                              + B6 * k6[i])
-    rhs(t + h, ynew, s, p, gkind, g0, g1, k7)
-    for i in range(ns):
-        err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i]
-                      + E7 * k7[i])
+    k2 = rhs(t + C2 * h, comb(y, h, (A21,), (k1,)), s, p, gkind, g0, g1)
+    k3 = rhs(t + C3 * h, comb(y, h, (A31, A32), (k1, k2)), s, p, gkind, g0, g1)
+    k4 = rhs(t + C4 * h, comb(y, h, (A41, A42, A43), (k1, k2, k3)), s, p, gkind, g0, g1)
+    k5 = rhs(t + C5 * h, comb(y, h, (A51, A52, A53, A54), (k1, k2, k3, k4)), s, p, gkind,
+             g0, g1)
+    k6 = rhs(t + h, comb(y, h, (A61, A62, A63, A64, A65), (k1, k2, k3, k4, k5)), s, p,
+             gkind, g0, g1)
+    ynew = comb(y, h, (B1, B3, B4, B5, B6), (k1, k3, k4, k5, k6))
+    k7 = rhs(t + h, ynew, s, p, gkind, g0, g1)
+    err = comb(ZERO, h, (E1, E3, E4, E5, E6, E7), (k1, k3, k4, k5, k6, k7))
+    return ynew, k7, err
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
-def bs3_step(t, y, k1, h, s, p, gkind, g0, g1, ynew, k4, k2, k3, yt, err):
-    """One Bogacki-Shampine step (order 3, embedded order 2); arguments as dp5_step."""
-    ns = y.shape[0]
-    for i in range(ns):
-        yt[i] = y[i] + 0.5 * h * k1[i]
-    rhs(t + 0.5 * h, yt, s, p, gkind, g0, g1, k2)
-    for i in range(ns):
-        yt[i] = y[i] + 0.75 * h * k2[i]
-    rhs(t + 0.75 * h, yt, s, p, gkind, g0, g1, k3)
-    for i in range(ns):
-        ynew[i] = y[i] + h * (BS_B1 * k1[i] + BS_B2 * k2[i] + BS_B3 * k3[i])
-    rhs(t + h, ynew, s, p, gkind, g0, g1, k4)
-    for i in range(ns):
-        err[i] = h * (BS_E1 * k1[i] + BS_E2 * k2[i] + BS_E3 * k3[i] + BS_E4 * k4[i])
+def bs3_step(t, y, k1, h, s, p, gkind, g0, g1):
+    """One Bogacki-Shampine step (order 3, embedded order 2); returns as dp5_step."""
+    k2 = rhs(t + 0.5 * h, comb(y, h, (0.5,), (k1,)), s, p, gkind, g0, g1)
+    k3 = rhs(t + 0.75 * h, comb(y, h, (0.75,), (k2,)), s, p, gkind, g0, g1)
+    ynew = comb(y, h, (BS_B1, BS_B2, BS_B3), (k1, k2, k3))
+    k4 = rhs(t + h, ynew, s, p, gkind, g0, g1)
+    err = comb(ZERO, h, (BS_E1, BS_E2, BS_E3, BS_E4), (k1, k2, k3, k4))
+    return ynew, k4, err
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
-def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1, ynew, klast, k2, k3, k4, k5, k6, yt,
-            err):
-    """One step of the chosen pair; ``klast`` receives f(t+h, ynew) (FSAL)."""
+def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1):
+    """One step of the chosen pair: (y(t+h), f(t+h, y(t+h)), error estimate)."""
     if method == BS3:
-        bs3_step(t, y, k1, h, s, p, gkind, g0, g1, ynew, klast, k2, k3, yt, err)
-    else:
-        dp5_step(t, y, k1, h, s, p, gkind, g0, g1, ynew, klast, k2, k3, k4, k5, k6, yt, err)
+        return bs3_step(t, y, k1, h, s, p, gkind, g0, g1)
+    return dp5_step(t, y, k1, h, s, p, gkind, g0, g1)
+
+
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def at_rest(y):
+    """The state tuple with d' set to exactly 0."""
+    return (y[0], 0.0, y[2], y[3], y[4], y[5], y[6])
+
+
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def hermite_root(v0, a0, v1, a1, h):
+    """Root in (0, h) of the cubic Hermite interpolant of v with v0 > 0 > v1.
+
+    A first guess for the event time; Newton from the secant point, kept in the bracket.
+    """
+    tau = h * v0 / (v0 - v1)
+    for _ in range(4):
+        th = tau / h
+        q = (2 * th**3 - 3 * th**2 + 1) * v0 + (th**3 - 2 * th**2 + th) * h * a0 \
+            + (-2 * th**3 + 3 * th**2) * v1 + (th**3 - th**2) * h * a1
+        dq = ((6 * th**2 - 6 * th) * v0 + (3 * th**2 - 4 * th + 1) * h * a0
+              + (-6 * th**2 + 6 * th) * v1 + (3 * th**2 - 2 * th) * h * a1) / h
+        if dq == 0.0:
+            break
+        new = tau - q / dq
+        if new <= 0.0 or new >= h:
+            break
+        tau = new
+    return tau
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
@@ -317,7 +331,8 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
     out_s : int8[len(t_out)]
         Filled with the mode (-1, 0 stuck, +1) at t_out.
     stats : int64[6]
-        Out: accepted steps, rejected steps, d'=0 events, stick phases, status, unused.
+        Out: accepted steps, rejected steps, d'=0 events, stick phases, status, and the
+        Runge-Kutta steps spent locating events.
 
     Returns
     -------
@@ -328,14 +343,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
     """
     ns = NSTATE
     expo = -1.0 / 3.0 if method == BS3 else -0.2
-    y = y0.copy()
-    ynew = np.empty(ns)
-    yev = np.empty(ns)
-    k1 = np.empty(ns)
-    k7 = np.empty(ns)
-    k7ev = np.empty(ns)
-    k2, k3, k4, k5, k6 = np.empty(ns), np.empty(ns), np.empty(ns), np.empty(ns), np.empty(ns)
-    yt, err = np.empty(ns), np.empty(ns)
+    y = (y0[0], y0[1], y0[2], y0[3], y0[4], y0[5], y0[6])
     t = t0
     tiny = 1e-12 * (p[0] * 1.0 + 1.0)
     for i in range(6):
@@ -349,9 +357,8 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
     if s == 0:
         stats[3] += 1
     h = h0 if h0 > 0.0 else min(hmax, 1e-3)
-    g0, g1 = local_ground(t, gkind, gpar, gacc)
-    if s != 0:
-        rhs(t, y, s, p, gkind, g0, g1, k1)
+    g0, g1, tb = local_ground(t, gkind, gpar, gacc)
+    k1 = rhs(t, y, s, p, gkind, g0, g1)
     nout = t_out.shape[0]
     iout = 0
     # outputs at t0 itself
@@ -365,32 +372,26 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
             stats[4] = TOO_MANY_STEPS
             break
         t_target = t_out[iout]
-        tb = next_breakpoint(t, gkind, gpar, gacc)
-        g0, g1 = local_ground(t, gkind, gpar, gacc)
+        g0, g1, tb = local_ground(t, gkind, gpar, gacc)
+        if s == 0 and gkind == HARMONIC:
+            tb = next_extremum(t, gpar[1])
+        t_end = t_target if tb >= t_target else tb
         if s == 0:
             # ---- stuck: d' = 0 exactly, state frozen; look for the release ----
-            t_end = t_target
-            if gkind == SAMPLED and tb < t_end:
-                t_end = tb
-            if gkind == HARMONIC and tb < t_end:
-                t_end = tb
             cap = p[1] * p[6]
             fa = static_demand(t_end, y[0], y[2], p, gkind, gpar, gacc)
             if abs(fa) > cap:
                 t = release_time(t, t_end, y, p, gkind, gpar, gacc)
-                y[1] = 0.0
+                y = at_rest(y)
                 s = slip_direction(t, y, p, gkind, gpar, gacc, 0, 0.0)
                 if s == 0:  # exactly at capacity: step past it
                     s = 1 if fa > 0 else -1
-                rhs(t, y, s, p, gkind, g0, g1, k1)
+                k1 = rhs(t, y, s, p, gkind, g0, g1)
             else:
                 t = t_end
             stats[0] += 1
         else:
             # ---- sliding in direction s: one error-controlled step ----
-            t_end = t_target
-            if gkind == SAMPLED and tb < t_end:
-                t_end = tb
             hh = min(h, hmax, t_end - t)
             lands = hh >= t_end - t
             if lands:
@@ -399,8 +400,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
                 # already on the target (round-off): snap
                 t = t_end
             else:
-                rk_step(method, t, y, k1, hh, s, p, gkind, g0, g1, ynew, k7, k2, k3, k4, k5, k6,
-                        yt, err)
+                ynew, k7, err = rk_step(method, t, y, k1, hh, s, p, gkind, g0, g1)
                 errn = error_norm(y, ynew, err, rtol, atol)
                 if errn > 1.0:
                     stats[1] += 1
@@ -433,7 +433,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
                         if s == 0:
                             stats[3] += 1
                         else:
-                            rhs(t, y, s, p, gkind, g0, g1, k1)
+                            k1 = rhs(t, y, s, p, gkind, g0, g1)
                         continue
                     h = 0.5 * hh
                     stats[1] += 1
@@ -441,17 +441,16 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
                 if v1 <= 0.0:
                     # ---- d' = 0 inside (t, t+hh]: Illinois on real RK steps ----
                     tau = hh
-                    for i in range(ns):
-                        yev[i] = ynew[i]
+                    yev = ynew
                     lo, flo = 0.0, v0
                     hi, fhi = hh, v1
                     side = 0
                     vscale = 1e-14 * max(v0, -v1)
                     if v1 < 0.0:
-                        tau = hh * v0 / (v0 - v1)
+                        tau = hermite_root(v0, a0, v1, a1, hh)
                     for _ in range(60 if v1 < 0.0 else 0):
-                        rk_step(method, t, y, k1, tau, s, p, gkind, g0, g1, yev, k7ev, k2, k3,
-                                k4, k5, k6, yt, err)
+                        stats[5] += 1
+                        yev, _k, _e = rk_step(method, t, y, k1, tau, s, p, gkind, g0, g1)
                         fv = s * yev[1]
                         if abs(fv) <= vscale:
                             break
@@ -471,22 +470,19 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
                         if tau <= lo or tau >= hi:
                             tau = 0.5 * (lo + hi)
                     t = t + tau
-                    for i in range(ns):
-                        y[i] = yev[i]
-                    y[1] = 0.0
+                    y = at_rest(yev)
                     stats[0] += 1
                     stats[2] += 1
                     s = slip_direction(t, y, p, gkind, gpar, gacc, s, tiny)
                     if s == 0:
                         stats[3] += 1
                     else:
-                        rhs(t, y, s, p, gkind, g0, g1, k1)
+                        k1 = rhs(t, y, s, p, gkind, g0, g1)
                     h = max(hh, 1e-6)
                     continue
                 t = t_end if lands else t + hh
-                for i in range(ns):
-                    y[i] = ynew[i]
-                    k1[i] = k7[i]
+                y = ynew
+                k1 = k7
                 stats[0] += 1
                 fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** expo))
                 h = hh * fac if not lands or fac < 1.0 else max(h, hh * fac)
@@ -495,4 +491,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
                 out_y[iout, i] = y[i]
             out_s[iout] = s
             iout += 1
-    return y, h
+    yfinal = np.empty(ns)
+    for i in range(ns):
+        yfinal[i] = y[i]
+    return yfinal, h
