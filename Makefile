@@ -12,6 +12,8 @@ $(BIN)/python:
 
 $(STAMP): $(BIN)/python pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[test,opensees]'
+	@echo "compiling the simulation kernel (once; cached afterwards)"
+	$(BIN)/python -c "import cabiso.simulation as s; s.warm_up()"
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -248,11 +248,15 @@ class Response:
         }
 
 
+_NO_SAMPLES = np.zeros(1)
+_NO_SAMPLES.setflags(write=False)  # same array type as a GroundMotion's: one compilation
+
+
 def ground_input(motion) -> tuple[int, np.ndarray, np.ndarray]:
     """The kernel's description (gkind, gpar, gacc) of a motion."""
     if isinstance(motion, HarmonicMotion):
         return kernel.HARMONIC, np.array([motion.acceleration_amplitude, motion.omega]), \
-            np.zeros(1)
+            _NO_SAMPLES
     if isinstance(motion, GroundMotion):
         return kernel.SAMPLED, np.array([motion.start_time, motion.time_step]), \
             motion.acceleration
@@ -343,3 +347,7 @@ def simulate(cabinet: Cabinet, motion, *, rtol: float = DEFAULT_RTOL,
         stats={"steps": int(stats[0]), "rejected": int(stats[1]), "events": int(stats[2]),
                "stick_phases": int(stats[3]), "event_iterations": int(stats[5])})
 
+
+def warm_up() -> None:
+    """Compile the kernel now (about 6 s once per installation; cached on disk after)."""
+    simulate(Cabinet(), HarmonicMotion.from_displacement(0.01, 1.0, 1.0))
