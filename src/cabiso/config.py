@@ -30,7 +30,7 @@ import math
 import tomllib
 from pathlib import Path
 
-from .errors import InputError
+from .errors import InputError, read_user_file
 from .isolators import BoucWenLaw, Isolator
 from .system import STANDARD_GRAVITY, Cabinet
 
@@ -132,12 +132,7 @@ def load_cabinet(path: str | Path | None) -> Cabinet:
     if path is None:
         return Cabinet()
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read ({exc})") from None
+    text = read_user_file(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

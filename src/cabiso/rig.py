@@ -74,7 +74,7 @@ from scipy.signal import savgol_filter
 from .analysis.cycles import (CycleMetrics, analyse_cycles, branch_directions, split_cycles,
                               turning_points)
 from .characterisation import characterisation_test
-from .errors import InputError
+from .errors import InputError, read_user_file
 from .isolators import Isolator
 
 #: Channels of a rig file, with their units.
@@ -146,12 +146,7 @@ def _header_value(source, lineno, key, text):
 def read_rig_csv(path: str | Path) -> RigRecord:
     """Read a rig file (format in the module docstring); bad input is InputError."""
     path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read ({exc})") from None
+    lines = read_user_file(path).splitlines()
     header, names, rows, first_row = {}, None, [], 0
     for lineno, line in enumerate(lines, start=1):
         text = line.strip()

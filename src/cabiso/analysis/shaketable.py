@@ -51,7 +51,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, read_user_file
 from ..motions.ground_motion import GroundMotion
 from ..simulation import simulate
 from ..system import Cabinet
@@ -113,12 +113,7 @@ def _header_value(path, lineno, key, text):
 def read_shaketable_csv(path: str | Path) -> ShakeTableRecord:
     """Read a shake-table file (format in the module docstring); bad input is InputError."""
     path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read ({exc})") from None
+    lines = read_user_file(path).splitlines()
     header, names, rows, linenos = {}, None, [], []
     for lineno, line in enumerate(lines, start=1):
         text = line.strip()

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ...errors import InputError
+from ...errors import InputError, read_user_file
 from ...system import STANDARD_GRAVITY
 
 #: Factor from each unit of acceleration to m/s^2 [m/s^2 per unit].
@@ -51,14 +51,7 @@ def check_units(units: str | None, where: str) -> str | None:
 
 def read_bytes(path: Path) -> bytes:
     """The content of a file, or InputError if it cannot be read."""
-    try:
-        return path.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise InputError(f"{path}: is a folder, not a record file") from None
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+    return read_user_file(path, binary=True)
 
 
 def numbers(path: Path, lineno: int, text: str) -> list[float]:
