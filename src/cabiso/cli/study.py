@@ -1,0 +1,121 @@
+"""``cabiso study``: the paper's whole investigation as one job, with a report.
+
+Writes ``DIR/report.html`` (one self-contained page), ``DIR/summary.json`` (every
+headline number), the CSVs and PNGs; progress on stderr, one line per stage with its
+time. All input is checked before any work (exit 2 with one line); the output goes
+through a staging folder, so a failure never leaves a half-written report and an
+existing folder keeps its old report until the new one is complete.
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import tempfile
+from pathlib import Path
+
+from . import common
+
+#: Default output folder.
+DEFAULT_OUT = "results"
+
+
+def add_parser(subparsers):
+    from ..motions.formats import UNITS
+
+    p = subparsers.add_parser(
+        "study", help="the paper's whole investigation for a cabinet, with an HTML report",
+        description="Isolator characterisation (k_eff, beta_eff), harmonic response "
+                    "(Fig. 19), transmissibility at 5 and 10 mm (Figs. 20-21), seismic "
+                    "response at SF 0.5, 1, 1.5 (Figs. 22-24) to --record or to a "
+                    "reproducible EN 1998-1 spectrum-compatible motion, and computed "
+                    "conclusions; writes DIR/report.html, DIR/summary.json, CSVs and PNGs.")
+    p.add_argument("--record", metavar="FILE",
+                   help="seismic input (AT2, ESM, COSMOS V2, CSV/text, ...); default: a "
+                        "synthetic EN 1998-1 motion (Type 1, ground B, a_g = 0.32 g, seed 1980)")
+    p.add_argument("--dt", type=common.positive, metavar="S",
+                   help="time step [s] of a one-column --record file")
+    p.add_argument("--units", choices=UNITS, help="units of the values in --record")
+    p.add_argument("--quick", action="store_true",
+                   help="reduced study for previews and tests (0.25 Hz sweep grid, "
+                        "shorter runs); same stages and code paths")
+    p.add_argument("--workers", type=common.positive_int, metavar="N",
+                   help="threads (default: all CPUs)")
+    common.add_common(p, out_help=f"output folder (default {DEFAULT_OUT}/)")
+    p.set_defaults(func=run, out=DEFAULT_OUT)
+
+
+def check_writable(path) -> None:
+    """Fail early (InputError) unless an output folder can really be made at ``path``.
+
+    Beyond :func:`cabiso.cli.common.check_out_dir`, the nearest existing folder must be
+    a folder and must accept a new entry (tried with a temporary folder: permission
+    bits do not stop root, a read-only file system does).
+    """
+    from ..errors import InputError
+
+    path = common.check_out_dir(path)
+    parent = path if path.exists() else path.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise InputError(f"{path}: {parent} is a file, not a folder")
+    try:
+        probe = tempfile.mkdtemp(prefix=f".{path.name}.probe.", dir=parent)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write there ({exc.strerror or exc})") from None
+    os.rmdir(probe)
+
+
+def command_line(args) -> str:
+    """The canonical command line of ``args`` (as the report records it)."""
+    parts = ["cabiso", "study"]
+    for option in ("config", "record", "dt", "units", "out", "workers"):
+        value = getattr(args, option)
+        if value is not None:
+            parts += [f"--{option}", str(value)]
+    if args.quick:
+        parts.append("--quick")
+    if args.json:
+        parts.append("--json")
+    return " ".join(shlex.quote(p) for p in parts)
+
+
+def run(args) -> int:
+    from ..motions import read_record
+    from ..study import StudySettings, run_study
+
+    # every input is checked before any work
+    check_writable(args.out)
+    cabinet = common.cabinet_from_args(args)
+    record = None
+    if args.record is not None:
+        record = read_record(args.record, dt=args.dt, units=args.units)
+    elif args.dt is not None or args.units is not None:
+        from ..errors import InputError
+        raise InputError("--dt and --units describe a --record file; give --record")
+    settings = StudySettings.quick() if args.quick else StudySettings()
+
+    with common.output_dir(args.out) as out:
+        result = run_study(cabinet, record, out, settings=settings, progress=common.message,
+                           workers=args.workers, command=command_line(args))
+    report = Path(args.out) / "report.html"
+    common.message(f"study: done in {result.timings_s['total']:.1f} s; report: {report}")
+    data = result.summary()
+    data["out"] = str(args.out)
+    data["report"] = str(report)
+    c = result.conclusions
+    human = "\n".join([
+        f"report   {report}",
+        f"summary  {Path(args.out) / 'summary.json'}",
+        "resonance " + ", ".join(f"{r['resonance_hz']:.3g} Hz at {1e3 * r['amplitude_m']:g} mm"
+                                 for r in c["natural_frequency"]["sweep_resonance"]),
+        f"isolation above {c['isolation']['threshold_hz']:.3g} Hz",
+        "acceleration ratio " + ", ".join(
+            f"{r:.3g} (SF {s:g})" for s, r in zip(c["seismic"]["scales"],
+                                                 c["seismic"]["acceleration_ratio"])),
+        f"stroke margin {1e3 * c['stroke']['margin_m']:.1f} mm "
+        f"(worst peak {1e3 * c['stroke']['worst_peak_relative_displacement_m']:.1f} mm at "
+        f"SF {c['stroke']['worst_scale']:g}, stroke {1e3 * c['stroke']['stroke_m']:g} mm)"])
+    common.emit(args, data, human)
+    return 0

@@ -1,0 +1,181 @@
+"""Figures of the study report: one function per figure, composed from the topic modules.
+
+:func:`study_figures` returns them in the order of the report, keyed by file name.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..system import STANDARD_GRAVITY
+from . import figure
+
+
+def plot_isolator_loops(result):
+    """Last-cycle force-displacement loops of the test matrix, one panel per frequency.
+
+    Solid: BTU in contact; dashed: without contact. One colour per amplitude.
+    """
+    from .characterisation import plot_loop
+
+    s = result.settings
+    freqs = s.characterisation_frequencies_hz
+    fig, axes = figure(1, len(freqs), width=4.2 * len(freqs), height=3.6, squeeze=False,
+                       sharey=True)
+    for ax, f in zip(axes[0], freqs):
+        for i, a in enumerate(s.characterisation_amplitudes_m):
+            for t in result.isolator_tests:
+                if t.frequency_hz == f and t.amplitude_m == a:
+                    plot_loop(t.x_m, t.force_n, ax, color=f"C{i}", lw=1.2,
+                              ls="-" if t.contact else "--",
+                              label=f"A = {1e3 * a:g} mm, "
+                                    f"{'contact' if t.contact else 'no contact'}")
+        ax.set_title(f"f = {f:g} Hz, N = {s.normal_load_n:g} N", fontsize="medium")
+        if ax is not axes[0][0]:
+            ax.set_ylabel("")
+    axes[0][0].legend(fontsize="x-small", frameon=False)
+    return fig
+
+
+def plot_isolator_metrics(result):
+    """k_eff and beta_eff of the test matrix against amplitude."""
+    from .characterisation import plot_metrics_vs_amplitude
+
+    fig, (ax_k, ax_b) = figure(1, 2, width=10.0, height=3.6)
+    plot_metrics_vs_amplitude(result.isolator_table(), ax_k, ax_b)
+    for ax in (ax_k, ax_b):
+        ax.legend(fontsize="x-small", frameon=False)
+    return fig
+
+
+def plot_harmonic_runs(result, cycles_shown: float = 4.0):
+    """Fig. 19: per frequency, accelerations, platform vs cabinet displacement, F vs d."""
+    from .response import plot_accelerations, plot_displacements, plot_force_displacement
+
+    runs = result.harmonic
+    fig, axes = figure(len(runs), 3, width=13.0, height=3.1 * len(runs), squeeze=False)
+    for row, run in zip(axes, runs):
+        r = run.response
+        plot_accelerations(row[0], r)
+        row[0].set_xlim(r.time[-1] - cycles_shown / run.frequency_hz, r.time[-1])
+        m = run.to_dict()
+        row[0].set_title(f"f = {run.frequency_hz:g} Hz, d_g = {1e3 * run.amplitude_m:g} mm: "
+                         f"peak a_c/a_g = {m['peak_acceleration_ratio']:.2f}",
+                         fontsize="medium")
+        plot_displacements(row[1], r)
+        row[1].set_title(f"peak d_c/d_g = {m['peak_displacement_ratio']:.2f}",
+                         fontsize="medium")
+        plot_force_displacement(row[2], r)
+        row[2].set_title(f"peak |d| = {1e3 * m['peak_relative_displacement_m']:.1f} mm",
+                         fontsize="medium")
+    return fig
+
+
+def plot_tradeoff(result):
+    """T/T(f_res) and T_a/T_a(f_res) against frequency, the criterion J and its minimum."""
+    fig, ax = figure(width=7.5, height=4.0)
+    lo, hi = result.settings.tradeoff_band_hz
+    ax.axvspan(lo, hi, color="tab:green", alpha=0.1, label=f"paper's band {lo:g}-{hi:g} Hz")
+    for i, (c, t) in enumerate(zip(result.sweep.curves, result.conclusions["tradeoff"]["curves"])):
+        f = c.frequency_hz
+        tr = c.column("displacement_transmissibility") / t["T_at_resonance"]
+        ta = c.column("acceleration_displacement_ratio") / t["T_a_at_resonance_per_s2"]
+        tag = f"{1e3 * c.amplitude_m:g} mm"
+        ax.plot(f, tr, color=f"C{i}", ls="--", lw=1.0, label=f"T/T(f_res), {tag}")
+        ax.plot(f, ta, color=f"C{i}", ls=":", lw=1.2, label=f"T_a/T_a(f_res), {tag}")
+        ax.plot(f, tr + ta, color=f"C{i}", lw=1.6, label=f"J = sum, {tag}")
+        if np.isfinite(t["best_hz"]):
+            ax.plot([t["best_hz"]], [t["best_J"]], "o", color=f"C{i}", mfc="white", ms=7,
+                    label=f"min J at {t['best_hz']:.3g} Hz, {tag}")
+    ax.set_xlabel("forcing frequency f [Hz]")
+    ax.set_ylabel("relative to the value at resonance [-]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="x-small", frameon=False, ncol=2)
+    return fig
+
+
+def plot_ground_motion(result):
+    """The seismic input: accelerogram, and its spectrum (against the EN 1998-1 target)."""
+    from .motions import plot_accelerogram
+    from .spectra import plot_set_against_target
+
+    sr = result.seismic
+    fig, (ax_t, ax_s) = figure(1, 2, width=12.0, height=3.6,
+                               gridspec_kw={"width_ratios": [1.6, 1]})
+    plot_accelerogram(ax_t, sr.motion, label="")
+    info = result.motion_info
+    if info.get("kind") == "synthetic":
+        from ..motions.ec8 import EC8Spectrum
+        t = info["target"]
+        target = EC8Spectrum(t["spectrum_type"], t["ground"], t["ag_ms2"], t["damping"])
+        ground = sr.ground_spectrum
+        plot_set_against_target(ax_s, [ground], target, tuple(info["ec8_check"]["band_s"]))
+        ax_s.get_legend().remove()
+        ax_s.legend(fontsize="x-small", frameon=False)
+        ax_t.set_title(f"synthetic, {info['label']}, seed {info['seed']}", fontsize="medium")
+    else:
+        g = sr.ground_spectrum
+        live = g.periods_s > 0
+        ax_s.plot(g.periods_s[live], g.sa_ms2[live] / STANDARD_GRAVITY, color="0.3",
+                  label=f"SA, {100 * sr.damping:g} % damping")
+        ax_s.set_xscale("log")
+        ax_s.set_xlabel("period T [s]")
+        ax_s.set_ylabel("spectral acceleration SA [g]")
+        ax_s.grid(True, which="both", alpha=0.3)
+        ax_s.legend(fontsize="x-small", frameon=False)
+        ax_t.set_title(" ".join(x for x in (sr.motion.event, sr.motion.station,
+                                            sr.motion.component) if x) or "record",
+                       fontsize="medium")
+    ax_s.set_title("ground response spectrum (SF 1)", fontsize="medium")
+    return fig
+
+
+def plot_seismic_summary(result, published: dict | None = None):
+    """Acceleration ratio against scale factor, and peak displacement against the stroke."""
+    from .seismic import plot_ratio_trend
+
+    sr = result.seismic
+    fig, (ax_r, ax_d) = figure(1, 2, width=10.0, height=3.6)
+    plot_ratio_trend(ax_r, sr, published)
+    scales = sr.scales
+    peaks = np.array([r.peak_relative_displacement_m for r in sr.runs]) * 1e3
+    stroke = 1e3 * sr.cabinet.isolator.stroke
+    width = 0.6 * (np.min(np.diff(scales)) if scales.size > 1 else 0.5)
+    colours = ["tab:red" if p > stroke else "tab:blue" for p in peaks]
+    ax_d.bar(scales, peaks, width=width, color=colours, alpha=0.8)
+    for x, p in zip(scales, peaks):
+        ax_d.annotate(f"{p:.1f}", (x, p), textcoords="offset points", xytext=(0, 3),
+                      ha="center", fontsize="small")
+    ax_d.axhline(stroke, color="k", ls="--", lw=1.0, label=f"stroke {stroke:g} mm")
+    ax_d.set_xticks(scales)
+    ax_d.set_xlabel("scale factor SF [-]")
+    ax_d.set_ylabel("peak relative displacement |d| [mm]")
+    ax_d.set_ylim(0, 1.2 * max(stroke, float(np.max(peaks))))
+    ax_d.grid(axis="y", alpha=0.3)
+    ax_d.legend(fontsize="small", frameon=False, loc="upper left")
+    return fig
+
+
+def study_figures(result, published: dict | None = None) -> dict:
+    """All figures of the report, in order: {file stem: Figure}.
+
+    ``published`` (scale factor -> acceleration ratio) adds the paper's points to the
+    ratio trend; by default they are shown for the paper's own cabinet only.
+    """
+    from ..analysis.seismic import PUBLISHED_SEISMIC
+    from ..system import Cabinet
+    from .frequency import sweep_figure
+    from .seismic import seismic_figure
+
+    if published is None and result.cabinet == Cabinet():
+        published = PUBLISHED_SEISMIC["dimassa2014_figs22_24"]["acceleration_ratio"]
+    return {
+        "isolator_cycles": plot_isolator_loops(result),
+        "isolator_metrics": plot_isolator_metrics(result),
+        "harmonic_fig19": plot_harmonic_runs(result),
+        "transmissibility_fig20_21": sweep_figure(result.sweep),
+        "tradeoff": plot_tradeoff(result),
+        "ground_motion": plot_ground_motion(result),
+        "seismic_figs22_24": seismic_figure(result.seismic),
+        "seismic_summary": plot_seismic_summary(result, published),
+    }
