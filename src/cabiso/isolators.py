@@ -42,7 +42,8 @@ def elastic_force(ke, d):
 
 def cubic_force(knl, d):
     """Cubic hardening component k_nl d^3 of Eq. (3) [N]; knl [N/m^3], d [m]."""
-    return knl * np.asarray(d) ** 3
+    d = np.asarray(d)
+    return knl * d * d * d
 
 
 def viscous_force(sigma_v, v):

@@ -183,10 +183,11 @@ class Response:
         cab, iso = self.cabinet, self.cabinet.isolator
         n = cab.isolators
         s = self.states
-        kinetic = 0.5 * cab.mass * s[:, 1] ** 2
-        elastic = n * (0.5 * iso.ke * s[:, 0] ** 2 + 0.25 * iso.knl * s[:, 0] ** 4)
+        d2 = s[:, 0] * s[:, 0]
+        kinetic = 0.5 * cab.mass * s[:, 1] * s[:, 1]
+        elastic = n * (0.5 * iso.ke * d2 + 0.25 * iso.knl * d2 * d2)
         law = iso.hysteresis
-        stored_h = n * iso.kw * s[:, 2] ** 2 / (2 * law.A) if law.A > 0 else 0 * s[:, 2]
+        stored_h = n * iso.kw * s[:, 2] * s[:, 2] / (2 * law.A) if law.A > 0 else 0 * s[:, 2]
         return {
             "input": s[:, 3], "kinetic": kinetic, "elastic": elastic,
             "hysteretic_stored": stored_h, "hysteretic_dissipated": s[:, 6] - stored_h,

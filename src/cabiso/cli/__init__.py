@@ -22,14 +22,15 @@ def command_modules() -> list[str]:
                   if m.name != "common" and not m.name.startswith("_"))
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser; with ``only``, just that command's (a quicker start-up)."""
     from .. import __version__
     parser = argparse.ArgumentParser(
         prog="cabiso",
         description="Seismic and vibration isolation of cabinets on hysteretic isolators.")
     parser.add_argument("--version", action="version", version=f"cabiso {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name in command_modules():
+    for name in [only] if only else command_modules():
         importlib.import_module(f".{name}", __name__).add_parser(sub)
     return parser
 
@@ -40,7 +41,10 @@ def main(argv: list[str] | None = None) -> int:
     Bad input, whether caught by argparse or raised as :class:`InputError`, gives one
     line on stderr and status 2.
     """
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    # each command module is named as its command: import only the one asked for
+    first = argv[0] if argv else None
+    parser = build_parser(first if first in command_modules() else None)
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
