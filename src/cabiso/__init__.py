@@ -1,18 +1,39 @@
 """cabiso: seismic and vibration isolation of cabinets on hysteretic isolators.
 
-Units are SI everywhere: m, s, kg, N.
+Units are SI everywhere: m, s, kg, N. The light names (models, motions, the cabinet
+file) are imported here; the operations that need the compiled kernel or scipy are
+imported on first use, so ``import cabiso`` stays quick.
 """
 
+import importlib
+
+from .config import load_cabinet
 from .errors import InputError
 from .isolators import PUBLISHED, BoucWenLaw, Isolator, published_isolator
+from .motions.formats import read_record
 from .motions.ground_motion import GroundMotion
 from .motions.harmonic import HarmonicMotion
-from .motions.formats import read_record
 from .system import Cabinet
-from .config import load_cabinet
 
 __version__ = "0.1.0"
 
+#: Public operations, imported lazily: name -> module.
+_LAZY = {
+    "simulate": "simulation", "Response": "simulation", "State": "simulation",
+    "characterisation_test": "characterisation",
+    "synthesize_rig_test": "rig", "reduce_rig_test": "rig", "identify": "identify",
+    "sweep": "analysis.transmissibility", "seismic_response": "analysis.seismic",
+    "response_spectrum": "analysis.spectra", "synthesize_ec8": "motions.synthetic",
+    "run_study": "study",
+}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module 'cabiso' has no attribute {name!r}")
+
+
 __all__ = ["BoucWenLaw", "Cabinet", "GroundMotion", "HarmonicMotion", "InputError",
            "Isolator", "PUBLISHED", "load_cabinet", "published_isolator", "read_record",
-           "__version__"]
+           "__version__", *_LAZY]
