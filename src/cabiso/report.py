@@ -111,6 +111,18 @@ def _card(label, value, note="", kind="") -> str:
             f'<div class="value">{value}</div><div class="note">{note}</div></div>')
 
 
+def _hz(value) -> str:
+    """A frequency with two decimals (— for NaN)."""
+    return "—" if value is None or not math.isfinite(value) else f"{value:.2f}"
+
+
+#: Plain words for the rules of :func:`cabiso.motions.synthetic.check_ec8_compatibility`.
+_EC8_RULES = {"at_least_3_records": "at least 3 records",
+              "mean_spectrum_ge_90pct_in_band": "spectrum &ge; 90 % of the target in the band",
+              "mean_pga_ge_ag_s": "PGA &ge; a<sub>g</sub>S",
+              "stationary_ge_10s": "stationary part &ge; 10 s"}
+
+
 def _mm(value_m) -> str:
     return _f(value_m, 3, 1e3, "mm")
 
@@ -119,13 +131,13 @@ def _findings(result) -> str:
     c = result.conclusions
     nat, iso, trade, stroke, seis = (c["natural_frequency"], c["isolation"], c["tradeoff"],
                                      c["stroke"], c["seismic"])
-    eff = ", ".join(f"{_f(e['frequency_hz'])} Hz at {1e3 * e['amplitude_m']:g} mm"
+    eff = ", ".join(f"{_hz(e['frequency_hz'])} Hz at {1e3 * e['amplitude_m']:g} mm"
                     for e in nat["effective"])
-    res = ", ".join(f"{_f(r['resonance_hz'])} Hz (T = {_f(r['peak_transmissibility'])}) "
+    res = ", ".join(f"{_hz(r['resonance_hz'])} Hz (T = {_f(r['peak_transmissibility'])}) "
                     f"at {1e3 * r['amplitude_m']:g} mm" for r in nat["sweep_resonance"])
-    isol = ", ".join(f"{_f(r['isolation_hz'])} Hz at {1e3 * r['amplitude_m']:g} mm"
+    isol = ", ".join(f"{_hz(r['isolation_hz'])} Hz at {1e3 * r['amplitude_m']:g} mm"
                      for r in iso["curves"])
-    best = ", ".join(f"{_f(t['best_hz'])} Hz at {1e3 * t['amplitude_m']:g} mm"
+    best = ", ".join(f"{_hz(t['best_hz'])} Hz at {1e3 * t['amplitude_m']:g} mm"
                      for t in trade["curves"])
     ratios = ", ".join(f"{_f(r, 3)} (SF {s:g})" for s, r in zip(seis["scales"],
                                                                  seis["acceleration_ratio"]))
@@ -133,16 +145,17 @@ def _findings(result) -> str:
     ok = margin >= 0
     lo, hi = trade["band_hz"]
     cards = [
-        _card("Resonance (sweep)", " / ".join(f"{_f(r['resonance_hz'])}"
+        _card("Resonance (sweep)", " / ".join(_hz(r["resonance_hz"])
                                               for r in nat["sweep_resonance"]) + " Hz",
-              f"{res}; small-amplitude {_f(nat['small_amplitude_hz'])} Hz, "
+              f"{res}; small-amplitude {_hz(nat['small_amplitude_hz'])} Hz, "
               f"effective {eff}"),
-        _card("Isolation above", _f(iso["threshold_hz"]) + " Hz",
+        _card("Isolation above", _hz(iso["threshold_hz"]) + " Hz",
               f"T = d<sub>c</sub>/d<sub>g</sub> &lt; 1 above {isol}"),
-        _card("Best compromise J", " / ".join(_f(t["best_hz"]) for t in trade["curves"])
+        _card("Best compromise J", " / ".join(_hz(t["best_hz"]) for t in trade["curves"])
               + " Hz", f"min of J = T/T(f<sub>res</sub>) + T<sub>a</sub>/T<sub>a</sub>"
               f"(f<sub>res</sub>): {best}; the paper says {lo:g}-{hi:g} Hz"),
-        _card("Acceleration ratio", " / ".join(_f(r, 3) for r in seis["acceleration_ratio"]),
+        _card("Acceleration ratio", " / ".join(f"{r:.2f}" if math.isfinite(r) else "—"
+                                               for r in seis["acceleration_ratio"]),
               f"peak ground / peak cabinet: {ratios}; &gt; 1 means the isolators reduce "
               "the peak"),
         _card("Stroke margin", _mm(margin),
@@ -288,7 +301,7 @@ def _seismic(result, figs) -> str:
     m = sr.motion
     if info["kind"] == "synthetic":
         check = info["ec8_check"]
-        rules = ", ".join(f"{k.replace('_', ' ')}: {'yes' if v else 'no'}"
+        rules = ", ".join(f"{_EC8_RULES.get(k, _e(k))}: {'yes' if v else 'no'}"
                           for k, v in check["rules"].items())
         source = (
             f"<p>Input: a synthetic accelerogram compatible with the <b>{_e(info['label'])}"

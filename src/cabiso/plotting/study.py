@@ -33,7 +33,8 @@ def plot_isolator_loops(result):
         ax.set_title(f"f = {f:g} Hz, N = {s.normal_load_n:g} N", fontsize="medium")
         if ax is not axes[0][0]:
             ax.set_ylabel("")
-    axes[0][0].legend(fontsize="x-small", frameon=False)
+            ax.get_legend().remove()
+    axes[0][0].legend(fontsize="x-small", frameon=False, loc="upper left")
     return fig
 
 
@@ -49,15 +50,23 @@ def plot_isolator_metrics(result):
 
 
 def plot_harmonic_runs(result, cycles_shown: float = 4.0):
-    """Fig. 19: per frequency, accelerations, platform vs cabinet displacement, F vs d."""
+    """Fig. 19: per frequency, accelerations, platform vs cabinet displacement, F vs d.
+
+    Only the last ``cycles_shown`` cycles are drawn (the response once the start-up
+    transient has died out).
+    """
+    from dataclasses import replace
+
     from .response import plot_accelerations, plot_displacements, plot_force_displacement
 
     runs = result.harmonic
     fig, axes = figure(len(runs), 3, width=13.0, height=3.1 * len(runs), squeeze=False)
     for row, run in zip(axes, runs):
-        r = run.response
+        full = run.response
+        keep = full.time >= full.time[-1] - cycles_shown / run.frequency_hz - 1e-12
+        r = replace(full, time=full.time[keep], states=full.states[keep],
+                    mode=full.mode[keep])
         plot_accelerations(row[0], r)
-        row[0].set_xlim(r.time[-1] - cycles_shown / run.frequency_hz, r.time[-1])
         m = run.to_dict()
         row[0].set_title(f"f = {run.frequency_hz:g} Hz, d_g = {1e3 * run.amplitude_m:g} mm: "
                          f"peak a_c/a_g = {m['peak_acceleration_ratio']:.2f}",
@@ -68,6 +77,8 @@ def plot_harmonic_runs(result, cycles_shown: float = 4.0):
         plot_force_displacement(row[2], r)
         row[2].set_title(f"peak |d| = {1e3 * m['peak_relative_displacement_m']:.1f} mm",
                          fontsize="medium")
+    fig.suptitle(f"last {cycles_shown:g} of {result.settings.harmonic_cycles} cycles",
+                 fontsize="medium")
     return fig
 
 

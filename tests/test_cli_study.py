@@ -1,0 +1,160 @@
+"""``cabiso study``: summary equal to the separate commands, the report, bad input."""
+
+import contextlib
+import io
+import json
+import re
+
+import pytest
+
+from cabiso.cli import build_parser, main
+from cabiso.study import SYNTHETIC_FILE, StudySettings
+
+QUICK = StudySettings.quick()
+FIGURES = ("isolator_cycles", "isolator_metrics", "harmonic_fig19",
+           "transmissibility_fig20_21", "tradeoff", "ground_motion", "seismic_figs22_24",
+           "seismic_summary")
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study") / "results"
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+        code = main(["study", "--quick", "--out", str(out), "--json"])
+    assert code == 0
+    return out, json.loads(stdout.getvalue()), stderr.getvalue()
+
+
+@pytest.fixture(scope="module")
+def results(run):
+    return run[0]
+
+
+def _json(capsys, argv):
+    capsys.readouterr()
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_summary_equals_cabiso_sweep_and_cabiso_seismic(results, capsys):
+    summary = json.loads((results / "summary.json").read_text())
+    sweep = _json(capsys, ["sweep", *QUICK.sweep_argv(), "--json"])
+    assert len(summary["frequency"]["curves"]) == len(sweep["curves"]) == 2
+    for mine, theirs in zip(summary["frequency"]["curves"], sweep["curves"]):
+        for key, value in mine.items():
+            assert value == theirs[key], key
+    seismic = _json(capsys, ["seismic", str(results / SYNTHETIC_FILE), *QUICK.seismic_argv(),
+                             "--json"])
+    assert len(summary["seismic"]["runs"]) == len(seismic["runs"]) == 3
+    for mine, theirs in zip(summary["seismic"]["runs"], seismic["runs"]):
+        assert mine == theirs
+    c = summary["conclusions"]
+    assert c["seismic"]["acceleration_ratio"] == [r["acceleration_ratio"]
+                                                  for r in seismic["runs"]]
+    assert c["isolation"]["threshold_hz"] == max(x["isolation_hz"] for x in sweep["curves"])
+
+
+def test_default_settings_are_the_commands_defaults():
+    parser = build_parser()
+    sweep = parser.parse_args(["sweep"])
+    seismic = parser.parse_args(["seismic", "record.csv"])
+    s = StudySettings()
+    assert (s.sweep_fmin_hz, s.sweep_fmax_hz, s.sweep_df_hz, s.sweep_direction,
+            s.sweep_tolerance, s.sweep_max_cycles, s.sweep_samples_per_cycle) == \
+        (sweep.fmin, sweep.fmax, sweep.df, sweep.direction, sweep.tolerance,
+         sweep.max_cycles, sweep.samples_per_cycle)
+    assert s.sweep_refine is not sweep.no_refine
+    assert list(s.seismic_scales) == seismic.scale
+    assert (s.spectral_damping, s.free_vibration_s) == (seismic.damping,
+                                                        seismic.free_vibration)
+
+
+def test_outputs_and_a_self_contained_report(results):
+    for name in ("report.html", "summary.json", SYNTHETIC_FILE, "isolator_cycles.csv",
+                 "seismic_runs.csv", "seismic_spectra.csv", "sweep_5mm_up.csv",
+                 "sweep_10mm_up.csv", "harmonic_1hz.csv"):
+        assert (results / name).is_file(), name
+    for name in FIGURES:
+        assert (results / f"{name}.png").is_file(), name
+    page = (results / "report.html").read_text()
+    assert page.count('src="data:image/png;base64,') == len(FIGURES)
+    # nothing fetched from anywhere: no scripts, no stylesheets, no remote sources
+    assert not re.search(r"<script|<link|src=\"(?!data:)|url\(", page)
+    assert "cabiso study --out" in page and "--quick" in page
+    assert "cabiso 0." in page
+    assert "cabiso sweep --amplitude 0.005 0.01" in page
+    assert not list(results.parent.glob(".results.*"))      # no staging folder left
+
+
+def test_json_prints_the_summary_and_stderr_one_line_per_stage(run):
+    out, data, err = run
+    assert data["report"] == str(out / "report.html")
+    saved = json.loads((out / "summary.json").read_text())
+    assert data["conclusions"] == saved["conclusions"]
+    assert data["conclusions"]["stroke"]["stroke_m"] == 0.05
+    lines = err.strip().splitlines()
+    stages = [line for line in lines if line.startswith("study: ")]
+    assert len(stages) == 7 and all(re.search(r"\(\d+\.\d s\)$", x) for x in stages[:-1])
+    assert stages[-1].endswith("report.html")
+
+
+def _refused(capsys, argv, text):
+    capsys.readouterr()
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("cabiso study: error:"), err
+    assert text in lines[0]
+
+
+def test_broken_cabinet_file_stops_before_any_work(tmp_path, capsys):
+    cfg = tmp_path / "cab.toml"
+    cfg.write_text("[cabinet]\nmass = 165\nisolators = 4\n[isolator]\nke = 1000\n")
+    out = tmp_path / "out"
+    _refused(capsys, ["study", "--config", str(cfg), "--out", str(out)], "missing key")
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == [cfg]
+
+
+def test_unreadable_record_stops_before_any_work(tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t_s,acc_ms2\n0,0.1\n0.01,abc\n")
+    out = tmp_path / "out"
+    _refused(capsys, ["study", "--record", str(bad), "--out", str(out)], "bad.csv")
+    _refused(capsys, ["study", "--record", str(tmp_path / "none.at2"), "--out", str(out)],
+             "none.at2")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("where", ["file", "under_file"])
+def test_unwritable_output_folder_stops_before_any_work(tmp_path, capsys, where):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder")
+    out = blocker if where == "file" else blocker / "results"
+    _refused(capsys, ["study", "--out", str(out)], str(blocker))
+    assert blocker.read_text() == "not a folder"
+    assert list(tmp_path.iterdir()) == [blocker]
+
+
+def test_dt_without_record_is_refused(tmp_path, capsys):
+    _refused(capsys, ["study", "--dt", "0.01", "--out", str(tmp_path / "o")], "--record")
+
+
+def test_a_failure_keeps_the_old_report_and_leaves_nothing_half_written(
+        tmp_path, capsys, monkeypatch):
+    import cabiso.plotting.study as plots
+
+    out = tmp_path / "results"
+    out.mkdir()
+    (out / "report.html").write_text("old complete report")
+
+    def broken(result, published=None):
+        raise RuntimeError("figure failed")
+
+    monkeypatch.setattr(plots, "study_figures", broken)
+    with pytest.raises(RuntimeError, match="figure failed"):
+        main(["study", "--quick", "--out", str(out)])
+    assert (out / "report.html").read_text() == "old complete report"
+    assert sorted(p.name for p in out.iterdir()) == ["report.html"]   # no new CSV either
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]  # no staging left
