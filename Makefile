@@ -11,7 +11,7 @@ $(BIN)/python:
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
 $(STAMP): $(BIN)/python pyproject.toml
-	$(BIN)/python -m pip install --quiet -e '.[test,opensees]'
+	$(BIN)/python -m pip install --quiet -e '.[test,opensees,seismo]'
 	@echo "compiling the simulation kernel (once; cached afterwards)"
 	$(BIN)/python -c "import cabiso.simulation as s; s.warm_up()"
 	touch $(STAMP)
