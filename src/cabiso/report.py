@@ -14,6 +14,7 @@ import datetime as _dt
 import html
 import math
 import platform
+import shlex
 from pathlib import Path
 
 from .system import STANDARD_GRAVITY
@@ -93,7 +94,7 @@ def _f(value, digits: int = 3, scale: float = 1.0, unit: str = "") -> str:
 def _table(headers, rows, numeric=None) -> str:
     """An HTML table; ``numeric`` columns (indices) are right-aligned."""
     numeric = set(range(1, len(headers))) if numeric is None else set(numeric)
-    cls = lambda j: ' class="n"' if j in numeric else ""  # noqa: E731
+    cls = lambda j: ' class="n"' if j in numeric else ""
     head = "".join(f"<th{cls(j)}>{h}</th>" for j, h in enumerate(headers))
     body = "".join("<tr>" + "".join(f"<td{cls(j)}>{c}</td>" for j, c in enumerate(row))
                    + "</tr>" for row in rows)
@@ -362,7 +363,7 @@ def _conclusions(result) -> str:
         + ". Resonance of the sweeps: "
         + ", ".join(f"{_f(r['resonance_hz'])} Hz at d<sub>g</sub> = "
                     f"{1e3 * r['amplitude_m']:g} mm" for r in nat["sweep_resonance"]) + ".",
-        f"<b>Isolation threshold.</b> T &lt; 1 above "
+        "<b>Isolation threshold.</b> T &lt; 1 above "
         + ", ".join(f"{_f(r['isolation_hz'])} Hz (d<sub>g</sub> = {1e3 * r['amplitude_m']:g}"
                     " mm)" for r in iso["curves"])
         + f"; every amplitude studied is isolated above {_f(iso['threshold_hz'])} Hz.",
@@ -381,18 +382,20 @@ def _conclusions(result) -> str:
 
 
 def _provenance(result, files) -> str:
-    from . import __version__
-    from .config import cabinet_to_toml
     import numpy
     import scipy
+
+    from . import __version__
+    from .config import cabinet_to_toml
 
     s = result.settings
     record = "FILE" if result.motion_info["kind"] == "record" else result.motion_info["file"]
     if result.motion_info["kind"] == "record":
         record = result.seismic.motion.source
-    config = _config_option(result.command)
+    config = _options(result.command, ("--config",))
     sweep_cmd = " ".join(["cabiso sweep", *s.sweep_argv(), *config])
-    seismic_cmd = " ".join(["cabiso seismic", record, *s.seismic_argv(), *config])
+    seismic_cmd = " ".join(["cabiso seismic", record, *s.seismic_argv(), *config,
+                            *_options(result.command, ("--dt", "--units"))])
     stages = ", ".join(f"{k} {v:.1f} s" for k, v in result.timings_s.items())
     versions = (f"cabiso {__version__}, Python {platform.python_version()}, numpy "
                 f"{numpy.__version__}, scipy {scipy.__version__}, {platform.system()} "
@@ -412,12 +415,15 @@ def _provenance(result, files) -> str:
         "<code>summary.json</code> holds every headline number.</p>")
 
 
-def _config_option(command: str) -> list[str]:
-    parts = command.split()
-    if "--config" in parts:
-        i = parts.index("--config")
-        return parts[i:i + 2]
-    return []
+def _options(command: str, names) -> list[str]:
+    """The options ``names`` (each with its value) as given in ``command``."""
+    parts = shlex.split(command)
+    found = []
+    for name in names:
+        if name in parts:
+            i = parts.index(name)
+            found += [name, shlex.quote(parts[i + 1])]
+    return found
 
 
 def render_report(result, figures: dict, files=()) -> str:
@@ -439,7 +445,7 @@ def render_report(result, figures: dict, files=()) -> str:
     from . import __version__
 
     cab = result.cabinet
-    now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    now = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     seismic_name = ("synthetic EN 1998-1 motion" if result.motion_info["kind"] == "synthetic"
                     else Path(result.seismic.motion.source).name)
     title = f"Isolation study: {cab.mass:g} kg cabinet on {cab.isolators} WRS-BTU isolators"

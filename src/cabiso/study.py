@@ -43,14 +43,14 @@ from __future__ import annotations
 import math
 import tempfile
 import time
-from dataclasses import asdict, dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
 
 from .analysis.cycles import cycle_metrics, cycle_table
 from .analysis.seismic import SeismicResult, seismic_response
-from .analysis.transmissibility import Sweep, SteadyStateOptions, frequency_grid, sweep
+from .analysis.transmissibility import SteadyStateOptions, Sweep, frequency_grid, sweep
 from .characterisation import characterisation_test
 from .motions.ground_motion import GroundMotion
 from .motions.harmonic import HarmonicMotion
@@ -145,7 +145,7 @@ class StudySettings:
     tradeoff_band_hz: tuple = (1.0, 2.0)
 
     @classmethod
-    def quick(cls) -> "StudySettings":
+    def quick(cls) -> StudySettings:
         """A reduced study for tests and previews: a 0.25 Hz sweep grid, shorter runs.
 
         Same stages, same code paths; only the sweep grid (0.5-5 Hz by 0.25 Hz), the

@@ -114,8 +114,8 @@ def run(args) -> int:
         "acceleration ratio " + ", ".join(
             f"{r:.3g} (SF {s:g})" for s, r in zip(c["seismic"]["scales"],
                                                  c["seismic"]["acceleration_ratio"])),
-        f"stroke margin {1e3 * c['stroke']['margin_m']:.1f} mm "
-        f"(worst peak {1e3 * c['stroke']['worst_peak_relative_displacement_m']:.1f} mm at "
-        f"SF {c['stroke']['worst_scale']:g}, stroke {1e3 * c['stroke']['stroke_m']:g} mm)"])
+        (f"stroke margin {1e3 * c['stroke']['margin_m']:.1f} mm "
+         f"(worst peak {1e3 * c['stroke']['worst_peak_relative_displacement_m']:.1f} mm at "
+         f"SF {c['stroke']['worst_scale']:g}, stroke {1e3 * c['stroke']['stroke_m']:g} mm)")])
     common.emit(args, data, human)
     return 0
