@@ -60,6 +60,8 @@ from .system import STANDARD_GRAVITY, Cabinet
 
 #: File the synthetic EN 1998-1 motion is written to (and read back from).
 SYNTHETIC_FILE = "ground_motion_ec8.csv"
+#: Output samples per forcing cycle of the Fig. 19 runs [-].
+HARMONIC_SAMPLES_PER_CYCLE = 200
 
 
 @dataclass(frozen=True)
@@ -209,7 +211,7 @@ class HarmonicRun:
     frequency_hz: float
     amplitude_m: float
     response: Response = field(repr=False)
-    samples_per_cycle: int = 200
+    samples_per_cycle: int = HARMONIC_SAMPLES_PER_CYCLE
 
     def last_cycle(self) -> slice:
         """Output samples of the last forcing cycle."""
@@ -468,7 +470,7 @@ class _Stages:
         return value
 
 
-def run_study(cabinet: Cabinet = None, record: GroundMotion | None = None,
+def run_study(cabinet: Cabinet | None = None, record: GroundMotion | None = None,
               out_dir: str | Path | None = None, *,
               settings: StudySettings = StudySettings(), progress=None,
               workers: int | None = None, command: str = "") -> StudyResult:
@@ -521,8 +523,8 @@ def run_study(cabinet: Cabinet = None, record: GroundMotion | None = None,
         motion = HarmonicMotion.from_displacement(s.harmonic_amplitude_m, f_hz,
                                                   s.harmonic_cycles)
         return HarmonicRun(frequency_hz=float(f_hz), amplitude_m=s.harmonic_amplitude_m,
-                           response=simulate(cabinet, motion, samples_per_cycle=200),
-                           samples_per_cycle=200)
+                           response=simulate(cabinet, motion,
+                                             samples_per_cycle=HARMONIC_SAMPLES_PER_CYCLE))
 
     harmonic = tuple(stage(
         "harmonic", f"harmonic runs at {1e3 * s.harmonic_amplitude_m:g} mm, "
