@@ -102,7 +102,7 @@ def main():
           f"{SCALES[0]:g}-{SCALES[-1]:g}; {default_workers()} CPU(s)\n")
 
     ref, rows, dt_os = opensees_step(cabinet, motion)
-    print(f"accuracy of peak |d| against cabiso rtol 1e-12 "
+    print("accuracy of peak |d| against cabiso rtol 1e-12 "
           + ", ".join(f"SF {s:g}: {1e3 * v:.4f} mm" for s, v in ref.items()))
     print(f"{'solver':<28}{'step [s]':>10}" + "".join(f"{'err SF ' + f'{s:g}':>13}"
                                                      for s in CHECK_SCALES)
@@ -161,9 +161,9 @@ def main():
         (f"OpenSees, step {dt_os:g} s, serial{label}", t_os),
         ("cabiso API, 1 thread", t_api1),
         (f"cabiso API, {default_workers()} threads", t_api),
-        (f"cabiso CLI (--no-spectra --free-vibration 0)", t_cli),
-        (f"cabiso API, spectra + 5 s tail (CLI defaults)", t_api_full),
-        (f"cabiso CLI, defaults (spectra + 5 s tail)", t_cli_full),
+        ("cabiso CLI (--no-spectra --free-vibration 0)", t_cli),
+        ("cabiso API, spectra + 5 s tail (CLI defaults)", t_api_full),
+        ("cabiso CLI, defaults (spectra + 5 s tail)", t_cli_full),
     ]
     for name, t in table:
         print(f"{name:<52}{t:>10.3f}{t * per_sample:>11.3f}{t_os / t:>12.1f}")

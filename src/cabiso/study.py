@@ -332,7 +332,7 @@ def synthetic_motion(settings: StudySettings = StudySettings()) -> GroundMotion:
 
 def write_motion(path: Path, motion: GroundMotion) -> None:
     """Two-column CSV ``t_s,acc_ms2`` that :func:`cabiso.motions.read_record` reads."""
-    from .cli.common import write_csv
+    from .output import write_csv
 
     write_csv(Path(path), {"t_s": motion.time, "acc_ms2": motion.acceleration})
 
@@ -573,7 +573,7 @@ def run_study(cabinet: Cabinet | None = None, record: GroundMotion | None = None
 
 
 def _write_summary(result: StudyResult, out: Path) -> None:
-    from .cli.common import to_json
+    from .output import to_json
 
     (out / "summary.json").write_text(to_json(result.summary()) + "\n", encoding="utf-8")
 
@@ -588,7 +588,7 @@ def write_results(result: StudyResult, out: Path) -> list[str]:
 
     Returns the names of the files written (the report lists them).
     """
-    from .cli.common import write_csv
+    from .output import write_csv
     from .plotting import study as plots
     from .report import render_report
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import contextlib
-import json
 import math
 import os
 import shutil
@@ -11,10 +10,10 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
 
 from ..config import load_cabinet
 from ..errors import InputError
+from ..output import to_json, write_csv  # noqa: F401  (re-exported for the commands)
 
 
 def add_common(parser, out_help="folder for CSV and PNG files"):
@@ -74,28 +73,6 @@ def _arg_error(message):
     return argparse.ArgumentTypeError(message)
 
 
-def _jsonable(value):
-    if isinstance(value, dict):
-        return {k: _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return [_jsonable(v) for v in value.tolist()]
-    if isinstance(value, (np.floating, float)):
-        value = float(value)
-        return value if math.isfinite(value) else None
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
-
-
-def to_json(data) -> str:
-    """JSON text for ``data`` (numpy values converted, non-finite numbers as null)."""
-    return json.dumps(_jsonable(data), indent=2)
-
-
 def emit(args, data: dict, human: str) -> None:
     """Print ``data`` as one JSON object with ``--json``, else the ``human`` summary."""
     if args.json:
@@ -146,10 +123,3 @@ def output_dir(path: str | os.PathLike | None):
                 os.replace(item, dest)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
-
-
-def write_csv(path: Path, columns: dict) -> None:
-    """Write equal-length columns to CSV; the keys are the header (units in the names)."""
-    names = list(columns)
-    data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
-    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
