@@ -45,7 +45,8 @@ def main() -> int:
     print(f"{'code':<10} {'setting':>14} {'peak d [mm]':>12} {'error':>9} {'time [ms]':>10}")
     chosen = None
     for rtol in (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
-        elapsed, r = best_time(lambda: simulate(cab, motion, rtol=rtol, atol=rtol * 1e-2))
+        elapsed, r = best_time(lambda: simulate(cab, motion, rtol=rtol, atol=rtol * 1e-2),
+                               repeats=20)
         err = abs(r.peak_relative_displacement / converged - 1)
         print(f"{'cabiso':<10} {'rtol ' + format(rtol, 'g'):>14} "
               f"{r.peak_relative_displacement * 1e3:12.5f} {err:9.2e} {elapsed * 1e3:10.2f}")
@@ -58,7 +59,7 @@ def main() -> int:
     peer = None
     for k in (1, 2, 4, 8, 16, 32):
         dt = motion.time_step / k
-        elapsed, out = best_time(lambda: simulate_opensees(cab, motion, dt), repeats=2)
+        elapsed, out = best_time(lambda: simulate_opensees(cab, motion, dt), repeats=3)
         peak = np.max(np.abs(out["d_m"]))
         err = abs(peak / converged - 1)
         print(f"{'OpenSees':<10} {'dt ' + format(dt, 'g'):>14} {peak * 1e3:12.5f} {err:9.2e} "

@@ -185,6 +185,23 @@ def comb(y, h, c, k):
             y[5] + h * s5, y[6] + h * s6)
 
 
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def comb_motion(y, h, c, k):
+    """As :func:`comb` for d, d', w only; the energies of y pass through unchanged.
+
+    The right-hand side does not depend on the energy integrals, so the stage states
+    and the error estimate need only the mechanical components.
+    """
+    s0 = s1 = s2 = 0.0
+    for j in range(len(c)):
+        kj = k[j]
+        cj = c[j]
+        s0 += cj * kj[0]
+        s1 += cj * kj[1]
+        s2 += cj * kj[2]
+    return (y[0] + h * s0, y[1] + h * s1, y[2] + h * s2, y[3], y[4], y[5], y[6])
+
+
 ZERO = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
@@ -194,27 +211,27 @@ def dp5_step(t, y, k1, h, s, p, gkind, g0, g1):
 
     Returns (the 5th-order solution, f at it (FSAL), the embedded error estimate).
     """
-    k2 = rhs(t + C2 * h, comb(y, h, (A21,), (k1,)), s, p, gkind, g0, g1)
-    k3 = rhs(t + C3 * h, comb(y, h, (A31, A32), (k1, k2)), s, p, gkind, g0, g1)
-    k4 = rhs(t + C4 * h, comb(y, h, (A41, A42, A43), (k1, k2, k3)), s, p, gkind, g0, g1)
-    k5 = rhs(t + C5 * h, comb(y, h, (A51, A52, A53, A54), (k1, k2, k3, k4)), s, p, gkind,
+    k2 = rhs(t + C2 * h, comb_motion(y, h, (A21,), (k1,)), s, p, gkind, g0, g1)
+    k3 = rhs(t + C3 * h, comb_motion(y, h, (A31, A32), (k1, k2)), s, p, gkind, g0, g1)
+    k4 = rhs(t + C4 * h, comb_motion(y, h, (A41, A42, A43), (k1, k2, k3)), s, p, gkind, g0, g1)
+    k5 = rhs(t + C5 * h, comb_motion(y, h, (A51, A52, A53, A54), (k1, k2, k3, k4)), s, p, gkind,
              g0, g1)
-    k6 = rhs(t + h, comb(y, h, (A61, A62, A63, A64, A65), (k1, k2, k3, k4, k5)), s, p,
+    k6 = rhs(t + h, comb_motion(y, h, (A61, A62, A63, A64, A65), (k1, k2, k3, k4, k5)), s, p,
              gkind, g0, g1)
     ynew = comb(y, h, (B1, B3, B4, B5, B6), (k1, k3, k4, k5, k6))
     k7 = rhs(t + h, ynew, s, p, gkind, g0, g1)
-    err = comb(ZERO, h, (E1, E3, E4, E5, E6, E7), (k1, k3, k4, k5, k6, k7))
+    err = comb_motion(ZERO, h, (E1, E3, E4, E5, E6, E7), (k1, k3, k4, k5, k6, k7))
     return ynew, k7, err
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
 def bs3_step(t, y, k1, h, s, p, gkind, g0, g1):
     """One Bogacki-Shampine step (order 3, embedded order 2); returns as dp5_step."""
-    k2 = rhs(t + 0.5 * h, comb(y, h, (0.5,), (k1,)), s, p, gkind, g0, g1)
-    k3 = rhs(t + 0.75 * h, comb(y, h, (0.75,), (k2,)), s, p, gkind, g0, g1)
+    k2 = rhs(t + 0.5 * h, comb_motion(y, h, (0.5,), (k1,)), s, p, gkind, g0, g1)
+    k3 = rhs(t + 0.75 * h, comb_motion(y, h, (0.75,), (k2,)), s, p, gkind, g0, g1)
     ynew = comb(y, h, (BS_B1, BS_B2, BS_B3), (k1, k2, k3))
     k4 = rhs(t + h, ynew, s, p, gkind, g0, g1)
-    err = comb(ZERO, h, (BS_E1, BS_E2, BS_E3, BS_E4), (k1, k2, k3, k4))
+    err = comb_motion(ZERO, h, (BS_E1, BS_E2, BS_E3, BS_E4), (k1, k2, k3, k4))
     return ynew, k4, err
 
 
@@ -230,6 +247,33 @@ def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1):
 def at_rest(y):
     """The state tuple with d' set to exactly 0."""
     return (y[0], 0.0, y[2], y[3], y[4], y[5], y[6])
+
+
+@njit(cache=True, nogil=True, fastmath=_FAST)
+def hermite_min(v0, a0, v1, a1, h):
+    """Smallest value on [0, h] of the cubic Hermite interpolant of v (ends v0, v1,
+    slopes a0, a1): the ends and the interior zeros of its derivative."""
+    # q(th) = c0 + c1 th + c2 th^2 + c3 th^3 on th in [0, 1]
+    c1 = h * a0
+    c2 = -3.0 * v0 - 2.0 * h * a0 + 3.0 * v1 - h * a1
+    c3 = 2.0 * v0 + h * a0 - 2.0 * v1 + h * a1
+    best = min(v0, v1)
+    # q'(th) = c1 + 2 c2 th + 3 c3 th^2 = 0
+    qa, qb, qc = 3.0 * c3, 2.0 * c2, c1
+    if qa == 0.0:
+        roots = (-qc / qb if qb != 0.0 else -1.0, -1.0)
+    else:
+        disc = qb * qb - 4.0 * qa * qc
+        if disc < 0.0:
+            return best
+        sq = math.sqrt(disc)
+        roots = ((-qb - sq) / (2.0 * qa), (-qb + sq) / (2.0 * qa))
+    for th in roots:
+        if 0.0 < th < 1.0:
+            val = v0 + th * (c1 + th * (c2 + th * c3))
+            if val < best:
+                best = val
+    return best
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
@@ -343,6 +387,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
     """
     ns = NSTATE
     expo = -1.0 / 3.0 if method == BS3 else -0.2
+    grow_limit = 0.9 ** (-1.0 / expo)  # below it the step factor is >= 1
     y = (y0[0], y0[1], y0[2], y0[3], y0[4], y0[5], y0[6])
     t = t0
     tiny = 1e-12 * (p[0] * 1.0 + 1.0)
@@ -411,21 +456,8 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
                     continue
                 # a dip of s*d' below zero inside the step? cubic Hermite check
                 v0, v1, a0, a1 = s * y[1], s * ynew[1], s * k1[1], s * k7[1]
-                dip = False
-                if v1 > 0.0 and a0 < 0.0 and a1 > 0.0:
-                    # minimum of the Hermite cubic of s*d' on [0, hh]
-                    best = min(v0, v1)
-                    for j in range(1, 16):
-                        th = j / 16.0
-                        h00 = 2 * th**3 - 3 * th**2 + 1
-                        h10 = th**3 - 2 * th**2 + th
-                        h01 = -2 * th**3 + 3 * th**2
-                        h11 = th**3 - th**2
-                        vv = h00 * v0 + h10 * hh * a0 + h01 * v1 + h11 * hh * a1
-                        if vv < best:
-                            best = vv
-                    if best < 0.0:
-                        dip = True
+                dip = v1 > 0.0 and a0 < 0.0 and a1 > 0.0 and \
+                    hermite_min(v0, a0, v1, a1, hh) < 0.0
                 if dip or (v0 <= 0.0 and v1 < 0.0):
                     # a dip, or leaving d' = 0 the wrong way: shorter steps resolve it
                     if hh < 1e-12 * max(1.0, abs(t)):
@@ -484,8 +516,11 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
                 y = ynew
                 k1 = k7
                 stats[0] += 1
-                fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** expo))
-                h = hh * fac if not lands or fac < 1.0 else max(h, hh * fac)
+                if lands and h >= 5.0 * hh and errn <= grow_limit:
+                    pass  # the controller would keep h: spare the power
+                else:
+                    fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** expo))
+                    h = hh * fac if not lands or fac < 1.0 else max(h, hh * fac)
         while iout < nout and t_out[iout] <= t:
             for i in range(ns):
                 out_y[iout, i] = y[i]
