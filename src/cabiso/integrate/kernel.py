@@ -244,6 +244,18 @@ def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1):
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
+def store(out, row, y):
+    """Write the state tuple y into out[row] (unrolled: tuples index fastest so)."""
+    out[row, 0] = y[0]
+    out[row, 1] = y[1]
+    out[row, 2] = y[2]
+    out[row, 3] = y[3]
+    out[row, 4] = y[4]
+    out[row, 5] = y[5]
+    out[row, 6] = y[6]
+
+
+@njit(cache=True, nogil=True, fastmath=_FAST)
 def at_rest(y):
     """The state tuple with d' set to exactly 0."""
     return (y[0], 0.0, y[2], y[3], y[4], y[5], y[6])
@@ -299,13 +311,14 @@ def hermite_root(v0, a0, v1, a1, h):
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
-def error_norm(y, ynew, err, rtol, atol):
-    """RMS of err / (atol + rtol max(|y|, |ynew|)) over d, d', w (energies excluded)."""
+def error_norm2(y, ynew, err, rtol, atol):
+    """Mean square of err / (atol + rtol max(|y|, |ynew|)) over d, d', w (energies
+    excluded): the squared RMS error norm, which saves a square root per step."""
     acc = 0.0
     for i in range(3):
         sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
         acc += (err[i] / sc) ** 2
-    return math.sqrt(acc / 3.0)
+    return acc / 3.0
 
 
 @njit(cache=True, nogil=True, fastmath=_FAST)
@@ -386,7 +399,8 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
         Last step size [s], to continue with.
     """
     ns = NSTATE
-    expo = -1.0 / 3.0 if method == BS3 else -0.2
+    # step factor 0.9 err^(-1/(q+1)), written on the squared norm
+    expo = -1.0 / 6.0 if method == BS3 else -0.1
     grow_limit = 0.9 ** (-1.0 / expo)  # below it the step factor is >= 1
     y = (y0[0], y0[1], y0[2], y0[3], y0[4], y0[5], y0[6])
     t = t0
@@ -408,8 +422,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
     iout = 0
     # outputs at t0 itself
     while iout < nout and t_out[iout] <= t:
-        for i in range(ns):
-            out_y[iout, i] = y[i]
+        store(out_y, iout, y)
         out_s[iout] = s
         iout += 1
     while iout < nout:
@@ -446,7 +459,7 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
                 t = t_end
             else:
                 ynew, k7, err = rk_step(method, t, y, k1, hh, s, p, gkind, g0, g1)
-                errn = error_norm(y, ynew, err, rtol, atol)
+                errn = error_norm2(y, ynew, err, rtol, atol)  # squared norm
                 if errn > 1.0:
                     stats[1] += 1
                     h = hh * max(0.2, 0.9 * errn ** expo)
@@ -522,11 +535,9 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
                     fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** expo))
                     h = hh * fac if not lands or fac < 1.0 else max(h, hh * fac)
         while iout < nout and t_out[iout] <= t:
-            for i in range(ns):
-                out_y[iout, i] = y[i]
+            store(out_y, iout, y)
             out_s[iout] = s
             iout += 1
-    yfinal = np.empty(ns)
-    for i in range(ns):
-        yfinal[i] = y[i]
-    return yfinal, h
+    yfinal = np.empty((1, ns))
+    store(yfinal, 0, y)
+    return yfinal[0], h
