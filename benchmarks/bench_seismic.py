@@ -29,6 +29,7 @@ from cabiso.analysis.seismic import seismic_response
 from cabiso.parallel import default_workers
 from cabiso.peers.opensees import available, simulate_opensees
 from cabiso.simulation import simulate
+from timing import timed
 
 REPO = Path(__file__).resolve().parents[1]
 RECORDS = Path(os.environ.get("CABISO_RECORDS", REPO.parent / "shared" / "records"))
@@ -40,16 +41,6 @@ CHECK_SCALES = (0.1, 0.5, 1.0, 1.5)
 STEP_SCALES = (0.5, 1.0, 1.5)
 #: Friction regularisations tried at SF 0.1 (elastic branch of ElasticPP) [m].
 FRICTION_YIELDS = (1e-5, 1e-6, 1e-7)
-
-
-def timed(func, repeat=1):
-    """Best wall time [s] of ``repeat`` calls, and the last result."""
-    best, result = np.inf, None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        result = func()
-        best = min(best, time.perf_counter() - t0)
-    return best, result
 
 
 def opensees_step(cabinet, motion):

@@ -13,7 +13,6 @@ Run: .venv/bin/python benchmarks/bench_simulate.py
 from __future__ import annotations
 
 import sys
-import time
 
 import numpy as np
 
@@ -21,18 +20,9 @@ from cabiso import Cabinet
 from cabiso.motions.synthetic import synthesize_ec8
 from cabiso.peers.opensees import available, simulate_opensees
 from cabiso.simulation import simulate
+from timing import timed
 
 TARGET = 1e-3
-
-
-def best_time(func, repeats=5):
-    """Smallest wall time of ``repeats`` calls [s], and the last result."""
-    best, result = np.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        result = func()
-        best = min(best, time.perf_counter() - t0)
-    return best, result
 
 
 def main() -> int:
@@ -45,8 +35,8 @@ def main() -> int:
     print(f"{'code':<10} {'setting':>14} {'peak d [mm]':>12} {'error':>9} {'time [ms]':>10}")
     chosen = None
     for rtol in (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
-        elapsed, r = best_time(lambda: simulate(cab, motion, rtol=rtol, atol=rtol * 1e-2),
-                               repeats=20)
+        elapsed, r = timed(lambda: simulate(cab, motion, rtol=rtol, atol=rtol * 1e-2),
+                               repeat=20)
         err = abs(r.peak_relative_displacement / converged - 1)
         print(f"{'cabiso':<10} {'rtol ' + format(rtol, 'g'):>14} "
               f"{r.peak_relative_displacement * 1e3:12.5f} {err:9.2e} {elapsed * 1e3:10.2f}")
@@ -59,7 +49,7 @@ def main() -> int:
     peer = None
     for k in (1, 2, 4, 8, 16, 32):
         dt = motion.time_step / k
-        elapsed, out = best_time(lambda: simulate_opensees(cab, motion, dt), repeats=3)
+        elapsed, out = timed(lambda: simulate_opensees(cab, motion, dt), repeat=3)
         peak = np.max(np.abs(out["d_m"]))
         err = abs(peak / converged - 1)
         print(f"{'OpenSees':<10} {'dt ' + format(dt, 'g'):>14} {peak * 1e3:12.5f} {err:9.2e} "

@@ -74,7 +74,8 @@ from scipy.signal import savgol_filter
 from .analysis.cycles import (CycleMetrics, analyse_cycles, branch_directions, split_cycles,
                               turning_points)
 from .characterisation import characterisation_test
-from .errors import InputError, read_user_file
+from .errors import InputError
+from .tables import read_commented_csv
 from .isolators import Isolator
 
 #: Channels of a rig file, with their units.
@@ -145,73 +146,14 @@ def _header_value(source, lineno, key, text):
 
 def read_rig_csv(path: str | Path) -> RigRecord:
     """Read a rig file (format in the module docstring); bad input is InputError."""
-    path = Path(path)
-    lines = read_user_file(path).splitlines()
-    header, names, rows, first_row = {}, None, [], 0
-    for lineno, line in enumerate(lines, start=1):
-        text = line.strip()
-        if not text:
-            continue
-        if text.startswith("#"):
-            body = text[1:].split("  ")[0].strip()
-            key, _, value = body.partition("=")
-            if value and key.strip().isidentifier():
-                header[key.strip()] = _header_value(path, lineno, key.strip(), value.strip())
-            continue
-        if names is None:
-            names = [n.strip() for n in text.split(",")]
-            missing = [c for c in COLUMNS if c not in names]
-            if missing:
-                raise InputError(f"{path}:{lineno}: missing column(s) {', '.join(missing)} "
-                                 f"(need {','.join(COLUMNS)})")
-            continue
-        cells = text.split(",")
-        if len(cells) != len(names):
-            raise InputError(f"{path}:{lineno}: {len(cells)} values, expected {len(names)}")
-        try:
-            row = [float(c) for c in cells]
-        except ValueError:
-            bad = next(i for i, c in enumerate(cells) if not _is_float(c))
-            raise InputError(f"{path}:{lineno}: column {names[bad]}: not a number: "
-                             f"{cells[bad].strip()!r}") from None
-        for i, value in enumerate(row):
-            if not math.isfinite(value):
-                raise InputError(f"{path}:{lineno}: column {names[i]}: non-finite value {cells[i].strip()}")
-        if not rows:
-            first_row = lineno
-        rows.append(row)
-    if names is None or not rows:
-        raise InputError(f"{path}: no data rows")
-    data = np.asarray(rows)
-    cols = {c: data[:, names.index(c)] for c in COLUMNS}
-    bad = np.flatnonzero(np.diff(cols["t_s"]) <= 0)
-    if bad.size:
-        raise InputError(f"{path}:{_data_line(lines, first_row, bad[0] + 1)}: column t_s: "
-                         "time is not strictly increasing")
+    table = read_commented_csv(path, COLUMNS)
+    header = {key: _header_value(table.path, lineno, key, text)
+              for key, (lineno, text) in table.header.items()}
     for key in _REQUIRED_KEYS:
         if key not in header:
-            raise InputError(f"{path}: header key {key!r} missing (a '# {key} = ...' line)")
-    return RigRecord(**cols, header=header, source=str(path))
-
-
-def _is_float(text):
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def _data_line(lines, first_row, index):
-    """Line number of data row ``index`` (0-based) given the first data line."""
-    count = -1
-    for lineno in range(first_row, len(lines) + 1):
-        text = lines[lineno - 1].strip()
-        if text and not text.startswith("#"):
-            count += 1
-            if count == index:
-                return lineno
-    return first_row
+            raise InputError(f"{table.path}: header key {key!r} missing (a '# {key} = ...' line)")
+    return RigRecord(**{c: table.columns[c] for c in COLUMNS}, header=header,
+                     source=str(table.path))
 
 
 def write_rig_csv(path: str | Path, record: RigRecord) -> None:

@@ -51,7 +51,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, read_user_file
+from ..errors import InputError
+from ..tables import read_commented_csv
 from ..motions.ground_motion import GroundMotion
 from ..simulation import simulate
 from ..system import Cabinet
@@ -112,49 +113,11 @@ def _header_value(path, lineno, key, text):
 
 def read_shaketable_csv(path: str | Path) -> ShakeTableRecord:
     """Read a shake-table file (format in the module docstring); bad input is InputError."""
-    path = Path(path)
-    lines = read_user_file(path).splitlines()
-    header, names, rows, linenos = {}, None, [], []
-    for lineno, line in enumerate(lines, start=1):
-        text = line.strip()
-        if not text:
-            continue
-        if text.startswith("#"):
-            key, _, value = text[1:].partition("=")
-            key = key.strip()
-            if value.strip() and key.isidentifier():
-                header[key] = _header_value(path, lineno, key, value.split("  ")[0].strip()
-                                            if key in NUMERIC_KEYS else value.strip())
-            continue
-        if names is None:
-            names = [n.strip() for n in text.split(",")]
-            missing = [c for c in COLUMNS if c not in names]
-            if missing:
-                raise InputError(f"{path}:{lineno}: missing column(s) {', '.join(missing)} "
-                                 f"(need {','.join(COLUMNS)})")
-            continue
-        cells = text.split(",")
-        if len(cells) != len(names):
-            raise InputError(f"{path}:{lineno}: {len(cells)} values, expected {len(names)}")
-        row = []
-        for name, cell in zip(names, cells):
-            try:
-                value = float(cell)
-            except ValueError:
-                raise InputError(f"{path}:{lineno}: column {name}: not a number: "
-                                 f"{cell.strip()!r}") from None
-            if not math.isfinite(value):
-                raise InputError(f"{path}:{lineno}: column {name}: non-finite value {cell.strip()}")
-            row.append(value)
-        rows.append(row)
-        linenos.append(lineno)
-    if names is None or len(rows) < 3:
-        raise InputError(f"{path}: fewer than 3 data rows")
-    data = np.asarray(rows)
-    cols = {c: data[:, names.index(c)] for c in COLUMNS}
-    bad = np.flatnonzero(np.diff(cols["t_s"]) <= 0)
-    if bad.size:
-        raise InputError(f"{path}:{linenos[bad[0] + 1]}: column t_s: time is not strictly increasing")
+    table = read_commented_csv(path, COLUMNS, min_rows=3)
+    path, linenos = table.path, table.lines
+    header = {key: _header_value(path, lineno, key, text)
+              for key, (lineno, text) in table.header.items()}
+    cols = {c: table.columns[c] for c in COLUMNS}
     try:
         check_uniform(cols["t_s"])
     except ValueError:

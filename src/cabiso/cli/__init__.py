@@ -15,7 +15,6 @@ import sys
 from ..errors import InputError
 
 
-
 def command_modules() -> list[str]:
     """Names of the sub-command modules of this package, sorted."""
     return sorted(m.name for m in pkgutil.iter_modules(__path__)

@@ -10,7 +10,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-
 from ..config import load_cabinet
 from ..errors import InputError
 from ..output import to_json, write_csv  # noqa: F401  (re-exported for the commands)
@@ -23,6 +22,21 @@ def add_common(parser, out_help="folder for CSV and PNG files"):
     parser.add_argument("--json", action="store_true",
                         help="print one JSON object on stdout (messages go to stderr)")
     parser.add_argument("--out", metavar="DIR", help=out_help)
+
+
+def add_record_options(parser, what="the file"):
+    """Add ``--dt`` and ``--units``, for records that do not say their step or units."""
+    from ..motions.formats import UNITS
+    parser.add_argument("--dt", type=positive, metavar="S",
+                        help=f"time step [s] of {what} (needed for a one-column text file)")
+    parser.add_argument("--units", choices=UNITS,
+                        help=f"units of the values in {what} (needed where it does not say)")
+
+
+def record_from_args(path, args):
+    """Read the record at ``path`` with the ``--dt`` and ``--units`` of ``args``."""
+    from ..motions.formats import read_record
+    return read_record(path, dt=args.dt, units=args.units)
 
 
 def cabinet_from_args(args):

@@ -6,8 +6,30 @@ from ..analysis.cycles import cycle_metrics
 from ..characterisation import characterisation_test
 from ..plotting import save
 from ..plotting.characterisation import plot_loop
-from .common import (add_common, cabinet_from_args, emit, non_negative, output_dir,
-                     positive, positive_int, write_csv)
+from .common import (
+    add_common,
+    cabinet_from_args,
+    emit,
+    non_negative,
+    output_dir,
+    positive,
+    positive_int,
+    write_csv,
+)
+
+
+def add_test_conditions(parser):
+    """The imposed test of Sec. II: amplitude, frequency, vertical load, contact, cycles."""
+    parser.add_argument("--amplitude", type=positive, required=True, metavar="M",
+                        help="imposed amplitude A [m]")
+    parser.add_argument("--frequency", type=positive, required=True, metavar="HZ",
+                        help="imposed frequency f [Hz]")
+    parser.add_argument("--normal-load", type=non_negative, default=1220.0, metavar="N",
+                        help="vertical load N [N] (default 1220)")
+    parser.add_argument("--no-contact", action="store_true",
+                        help="BTU not in contact (no rolling friction)")
+    parser.add_argument("--cycles", type=positive_int, default=3,
+                        help="whole cycles (default 3)")
 
 
 def add_parser(subparsers):
@@ -15,15 +37,7 @@ def add_parser(subparsers):
         "cycles", help="force-displacement cycles of the imposed-deformation test",
         description="Simulate the characterisation test x = A sin(2 pi f t) at constant "
                     "vertical load (Figs. 11-14) and report the last cycle's metrics.")
-    p.add_argument("--amplitude", type=positive, required=True, metavar="M",
-                   help="imposed amplitude A [m]")
-    p.add_argument("--frequency", type=positive, required=True, metavar="HZ",
-                   help="imposed frequency f [Hz]")
-    p.add_argument("--normal-load", type=non_negative, default=1220.0, metavar="N",
-                   help="vertical load N [N] (default 1220)")
-    p.add_argument("--no-contact", action="store_true",
-                   help="BTU not in contact (no rolling friction)")
-    p.add_argument("--cycles", type=positive_int, default=3, help="whole cycles (default 3)")
+    add_test_conditions(p)
     add_common(p)
     p.set_defaults(func=run)
 

@@ -10,9 +10,14 @@ from ..errors import InputError
 from ..identify import MODELS, identify
 from ..plotting import figure, save
 from ..plotting.characterisation import plot_fit, plot_metrics_vs_amplitude, plot_residuals
-from .common import (add_common, cabinet_from_args, emit, message, non_negative, output_dir,
-                     positive_int)
-from .rig import reduce_file, test_row
+from .common import (
+    add_common,
+    cabinet_from_args,
+    emit,
+    message,
+    output_dir,
+)
+from .rig import add_slide_overrides, reduce_file, test_row
 
 
 def add_parser(subparsers):
@@ -22,12 +27,7 @@ def add_parser(subparsers):
                     "classic Bouc-Wen law to one or more rig CSV files, jointly.")
     p.add_argument("files", nargs="+", metavar="FILE.csv", help="rig test files")
     p.add_argument("--model", default="wrs-btu", help=f"one of {', '.join(MODELS)}")
-    p.add_argument("--slide-mass", type=non_negative, metavar="KG",
-                   help="slide mass m_s [kg] (overrides the file headers)")
-    p.add_argument("--friction", type=non_negative, metavar="F",
-                   help="slide BTU friction f_s [-] (overrides the file headers)")
-    p.add_argument("--slide-btus", type=positive_int, metavar="N",
-                   help="number of slide BTUs (overrides the file headers)")
+    add_slide_overrides(p)
     add_common(p, out_help="folder for isolator.toml and the figures")
     p.set_defaults(func=run)
 

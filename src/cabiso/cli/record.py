@@ -25,19 +25,10 @@ def add_parser(subparsers):
                     "duration, PGA, Arias intensity and 5-95 %% significant duration.")
     info.add_argument("file", metavar="FILE", help="record (AT2, ESM, COSMOS V2, CSV/text, "
                                                    "miniSEED/SAC/K-NET with cabiso[seismo])")
-    _add_reading_options(info)
+    common.add_record_options(info)
     common.add_common(info, out_help="folder for accelerogram.csv and accelerogram.png")
     info.set_defaults(record_run=_info)
     p.set_defaults(func=run)
-
-
-def _add_reading_options(parser):
-    from ..motions.formats import UNITS
-
-    parser.add_argument("--dt", type=common.positive, metavar="S",
-                        help="time step [s] (needed for a one-column text file)")
-    parser.add_argument("--units", choices=UNITS,
-                        help="units of the values in the file (needed where it does not say)")
 
 
 def run(args) -> int:
@@ -46,11 +37,11 @@ def run(args) -> int:
 
 
 def _info(args) -> int:
-    from ..motions import processing, read_record
+    from ..motions import processing
 
     if args.out is not None:
         common.check_out_dir(args.out)
-    motion = read_record(args.file, dt=args.dt, units=args.units)
+    motion = common.record_from_args(args.file, args)
     arias = processing.arias_intensity(motion)
     t5 = t95 = None
     if arias > 0:

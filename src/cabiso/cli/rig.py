@@ -6,10 +6,37 @@ from pathlib import Path
 
 from ..analysis.cycles import cycle_table
 from ..errors import InputError
-from ..rig import (DEFAULT_SLIDE_FRICTION, DEFAULT_SLIDE_MASS_KG, read_rig_csv,
-                   reduce_rig_test, synthesize_rig_test, write_rig_csv)
-from .common import (add_common, cabinet_from_args, check_out_dir, emit, message,
-                     non_negative, output_dir, positive, positive_int, to_json, write_csv)
+from ..rig import (
+    DEFAULT_SLIDE_FRICTION,
+    DEFAULT_SLIDE_MASS_KG,
+    read_rig_csv,
+    reduce_rig_test,
+    synthesize_rig_test,
+    write_rig_csv,
+)
+from .common import (
+    add_common,
+    cabinet_from_args,
+    check_out_dir,
+    emit,
+    message,
+    non_negative,
+    output_dir,
+    positive_int,
+    to_json,
+    write_csv,
+)
+from .cycles import add_test_conditions
+
+
+def add_slide_overrides(parser):
+    """Rig constants that override those in the files' headers (Eq. 1)."""
+    parser.add_argument("--slide-mass", type=non_negative, metavar="KG",
+                        help="slide mass m_s [kg] (overrides the file headers)")
+    parser.add_argument("--friction", type=non_negative, metavar="F",
+                        help="slide BTU friction f_s [-] (overrides the file headers)")
+    parser.add_argument("--slide-btus", type=positive_int, metavar="N",
+                        help="number of slide BTUs (overrides the file headers; default 4)")
 
 
 def add_parser(subparsers):
@@ -18,14 +45,7 @@ def add_parser(subparsers):
     sub = p.add_subparsers(dest="rig_command", metavar="ACTION", required=True)
 
     s = sub.add_parser("synth", help="simulate a rig test and write its raw-channel CSV")
-    s.add_argument("--amplitude", type=positive, required=True, metavar="M",
-                   help="imposed amplitude A [m]")
-    s.add_argument("--frequency", type=positive, required=True, metavar="HZ",
-                   help="imposed frequency f [Hz]")
-    s.add_argument("--normal-load", type=non_negative, default=1220.0, metavar="N",
-                   help="vertical load N [N] (default 1220)")
-    s.add_argument("--no-contact", action="store_true", help="isolator BTU not in contact")
-    s.add_argument("--cycles", type=positive_int, default=3, help="whole cycles (default 3)")
+    add_test_conditions(s)
     s.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
     s.add_argument("--no-noise", action="store_true", help="exact channels, no sensor noise")
     s.add_argument("--slide-mass", type=non_negative, default=DEFAULT_SLIDE_MASS_KG,
@@ -38,12 +58,7 @@ def add_parser(subparsers):
 
     r = sub.add_parser("reduce", help="reduce a rig CSV to isolator force cycles (Eq. 1)")
     r.add_argument("file", metavar="FILE.csv", help="rig test file")
-    r.add_argument("--slide-mass", type=non_negative, metavar="KG",
-                   help="slide mass m_s [kg] (overrides the file header)")
-    r.add_argument("--friction", type=non_negative, metavar="F",
-                   help="slide BTU friction f_s [-] (overrides the file header)")
-    r.add_argument("--slide-btus", type=positive_int, metavar="N",
-                   help="number of slide BTUs (overrides the file header; default 4)")
+    add_slide_overrides(r)
     add_common(r, out_help="folder for the reduced CSV and the cycle table (CSV, JSON)")
     r.set_defaults(func=run_reduce)
 

@@ -24,7 +24,6 @@ MAX_HISTORIES = 5
 
 def add_parser(subparsers):
     from ..analysis.seismic import DEFAULT_FREE_VIBRATION_S, DEFAULT_SCALES
-    from ..motions.formats import UNITS
 
     p = subparsers.add_parser(
         "seismic", help="cabinet response to a record at several scale factors",
@@ -50,9 +49,7 @@ def add_parser(subparsers):
                    help="skip the ground and in-cabinet spectra (faster)")
     p.add_argument("--workers", type=common.positive_int, metavar="N",
                    help="threads (default: all CPUs)")
-    p.add_argument("--dt", type=common.positive, metavar="S",
-                   help="time step [s] for a one-column text file")
-    p.add_argument("--units", choices=UNITS, help="units of the values in the file")
+    common.add_record_options(p, "the file")
     common.add_common(p, out_help="folder for runs.csv, spectra.csv, history CSVs and PNGs")
     p.set_defaults(func=run)
 
@@ -92,11 +89,10 @@ def _validate(args):
 
 def run(args) -> int:
     from ..analysis.seismic import seismic_response
-    from ..motions import read_record
 
     _validate(args)
     cabinet = common.cabinet_from_args(args)
-    motion = read_record(args.file, dt=args.dt, units=args.units)
+    motion = common.record_from_args(args.file, args)
     kept = history_indices(args.scale) if args.out is not None else []
     result = seismic_response(
         cabinet, motion, args.scale, stroke=args.stroke, damping=args.damping,

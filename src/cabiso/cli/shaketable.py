@@ -45,8 +45,12 @@ def _files(names):
 
 
 def run(args) -> int:
-    from ..analysis.shaketable import (analyse_shaketable, compare_with_model,
-                                       experimental_curves, read_shaketable_csv)
+    from ..analysis.shaketable import (
+        analyse_shaketable,
+        compare_with_model,
+        experimental_curves,
+        read_shaketable_csv,
+    )
     from ..parallel import map_cases
 
     if args.out is not None:

@@ -5,8 +5,18 @@ from __future__ import annotations
 from ..errors import InputError
 from ..motions.harmonic import HarmonicMotion
 from ..simulation import DEFAULT_ATOL, DEFAULT_RTOL, simulate
-from .common import (add_common, cabinet_from_args, emit, finite, message, output_dir,
-                     positive, write_csv)
+from .common import (
+    add_common,
+    add_record_options,
+    cabinet_from_args,
+    emit,
+    finite,
+    message,
+    output_dir,
+    positive,
+    record_from_args,
+    write_csv,
+)
 
 
 def add_parser(subparsers):
@@ -24,8 +34,7 @@ def add_parser(subparsers):
                    help="forcing frequency f [Hz] (harmonic input)")
     p.add_argument("--cycles", type=positive, default=20.0, help="harmonic cycles (default 20)")
     p.add_argument("--scale", type=finite, default=1.0, help="record scale factor (default 1)")
-    p.add_argument("--dt", type=positive, metavar="S", help="record time step [s] (one-column files)")
-    p.add_argument("--units", help="record units: g, m/s2 or cm/s2 (one-column files)")
+    add_record_options(p, "--record")
     p.add_argument("--free-vibration", type=float, default=0.0, metavar="S",
                    help="seconds of zero input after the motion (default 0)")
     p.add_argument("--rtol", type=positive, default=DEFAULT_RTOL,
@@ -38,10 +47,9 @@ def add_parser(subparsers):
 
 def _motion(args):
     if args.record is not None:
-        from ..motions.formats import read_record
         if args.frequency is not None:
             raise InputError("--frequency goes with --amplitude or --acceleration, not --record")
-        motion = read_record(args.record, dt=args.dt, units=args.units)
+        motion = record_from_args(args.record, args)
         return motion.scaled(args.scale) if args.scale != 1.0 else motion
     if args.frequency is None:
         raise InputError("harmonic input needs --frequency [Hz]")

@@ -8,7 +8,6 @@ from . import common
 
 
 def add_parser(subparsers):
-    from ..motions.formats import UNITS
 
     p = subparsers.add_parser(
         "spectrum", help="response spectrum (SA, PSA, SD, SV) of a record",
@@ -20,9 +19,7 @@ def add_parser(subparsers):
                    help="damping ratio [-], 0 <= zeta < 1 (default 0.05)")
     p.add_argument("--periods", type=common.positive_int, default=200, metavar="N",
                    help="number of log-spaced periods over 0.02-10 s (default 200)")
-    p.add_argument("--dt", type=common.positive, metavar="S",
-                   help="time step [s] for a one-column text file")
-    p.add_argument("--units", choices=UNITS, help="units of the values in the file")
+    common.add_record_options(p, "the file")
     common.add_common(p, out_help="folder for spectrum.csv and spectrum.png")
     p.set_defaults(func=run)
 
@@ -30,7 +27,6 @@ def add_parser(subparsers):
 def run(args) -> int:
     from ..analysis.spectra import default_periods, motion_spectrum
     from ..errors import InputError
-    from ..motions import read_record
 
     if args.damping >= 1:
         raise InputError(f"--damping must be < 1, got {args.damping:g}")
@@ -38,7 +34,7 @@ def run(args) -> int:
         raise InputError(f"--periods must be >= 2, got {args.periods}")
     if args.out is not None:
         common.check_out_dir(args.out)
-    motion = read_record(args.file, dt=args.dt, units=args.units)
+    motion = common.record_from_args(args.file, args)
     spectrum = motion_spectrum(motion, default_periods(args.periods), args.damping)
 
     with common.output_dir(args.out) as out:

@@ -21,7 +21,6 @@ DEFAULT_OUT = "results"
 
 
 def add_parser(subparsers):
-    from ..motions.formats import UNITS
 
     p = subparsers.add_parser(
         "study", help="the paper's whole investigation for a cabinet, with an HTML report",
@@ -33,9 +32,7 @@ def add_parser(subparsers):
     p.add_argument("--record", metavar="FILE",
                    help="seismic input (AT2, ESM, COSMOS V2, CSV/text, ...); default: a "
                         "synthetic EN 1998-1 motion (Type 1, ground B, a_g = 0.32 g, seed 1980)")
-    p.add_argument("--dt", type=common.positive, metavar="S",
-                   help="time step [s] of a one-column --record file")
-    p.add_argument("--units", choices=UNITS, help="units of the values in --record")
+    common.add_record_options(p, "--record")
     p.add_argument("--quick", action="store_true",
                    help="reduced study for previews and tests (0.25 Hz sweep grid, "
                         "shorter runs); same stages and code paths")
@@ -82,7 +79,6 @@ def command_line(args) -> str:
 
 
 def run(args) -> int:
-    from ..motions import read_record
     from ..study import StudySettings, run_study
 
     # every input is checked before any work
@@ -90,7 +86,7 @@ def run(args) -> int:
     cabinet = common.cabinet_from_args(args)
     record = None
     if args.record is not None:
-        record = read_record(args.record, dt=args.dt, units=args.units)
+        record = common.record_from_args(args.record, args)
     elif args.dt is not None or args.units is not None:
         from ..errors import InputError
         raise InputError("--dt and --units describe a --record file; give --record")

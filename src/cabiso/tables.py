@@ -1,0 +1,82 @@
+"""Self-describing CSV files: ``# key = value`` header lines, then a table with units in
+its column names (rig tests, shake-table tests).
+
+:func:`read_commented_csv` does the parsing and the checks every such file shares;
+each format's reader then interprets its own header keys and columns.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError, read_user_file
+
+
+@dataclass(frozen=True)
+class CommentedTable:
+    """A parsed file: ``header`` maps key -> (line number, raw value text); ``columns``
+    maps column name -> values; ``lines`` gives the file line of each data row."""
+
+    path: Path
+    header: dict
+    columns: dict
+    lines: np.ndarray
+
+
+def read_commented_csv(path, required, *, min_rows: int = 1,
+                       time_column: str = "t_s") -> CommentedTable:
+    """Read ``path``; InputError (naming file, line and column) for anything unusable.
+
+    Checks: the ``required`` columns are present, every row has as many values as the
+    header names, every value is a finite number, at least ``min_rows`` rows, and the
+    ``time_column`` strictly increases. A header value ends at two spaces (what follows
+    is a comment).
+    """
+    path = Path(path)
+    header, names, rows, linenos = {}, None, [], []
+    for lineno, line in enumerate(read_user_file(path).splitlines(), start=1):
+        text = line.strip()
+        if not text:
+            continue
+        if text.startswith("#"):
+            key, _, value = text[1:].split("  ")[0].partition("=")
+            if value.strip() and key.strip().isidentifier():
+                header[key.strip()] = (lineno, value.strip())
+            continue
+        if names is None:
+            names = [n.strip() for n in text.split(",")]
+            missing = [c for c in required if c not in names]
+            if missing:
+                raise InputError(f"{path}:{lineno}: missing column(s) {', '.join(missing)} "
+                                 f"(need {','.join(required)})")
+            continue
+        cells = text.split(",")
+        if len(cells) != len(names):
+            raise InputError(f"{path}:{lineno}: {len(cells)} values, expected {len(names)}")
+        row = []
+        for name, cell in zip(names, cells, strict=True):
+            try:
+                value = float(cell)
+            except ValueError:
+                raise InputError(f"{path}:{lineno}: column {name}: not a number: "
+                                 f"{cell.strip()!r}") from None
+            if not math.isfinite(value):
+                raise InputError(f"{path}:{lineno}: column {name}: non-finite value "
+                                 f"{cell.strip()}")
+            row.append(value)
+        rows.append(row)
+        linenos.append(lineno)
+    if names is None or len(rows) < min_rows:
+        raise InputError(f"{path}: fewer than {min_rows} data row{'s' if min_rows > 1 else ''}")
+    data = np.asarray(rows)
+    columns = {name: data[:, i] for i, name in enumerate(names)}
+    lines = np.asarray(linenos)
+    bad = np.flatnonzero(np.diff(columns[time_column]) <= 0)
+    if bad.size:
+        raise InputError(f"{path}:{lines[bad[0] + 1]}: column {time_column}: time is not "
+                         "strictly increasing")
+    return CommentedTable(path, header, columns, lines)
