@@ -35,7 +35,7 @@ def test_sweep_out_writes_csv_per_curve_and_figures(tmp_path, capsys):
                  "--no-refine", "--out", str(out)])
     assert code == 0
     assert "resonance" in capsys.readouterr().out
-    names = sorted(p.name for p in out.iterdir())
+    names = sorted(p.name for p in out.iterdir() if p.name != ".cabiso-output")
     assert names == ["acceleration_displacement_ratio.png", "sweep_10mm_up.csv",
                      "transmissibility.png"]
     table = np.genfromtxt(out / "sweep_10mm_up.csv", delimiter=",", names=True)
@@ -101,7 +101,7 @@ def test_shaketable_out(table_dir, tmp_path, capsys):
     assert "a_c/a_g" in capsys.readouterr().out
     assert (out / "acceleration_ratio.png").is_file()
     assert (out / "acceleration_ratio_5mm.csv").is_file()
-    assert sorted(p.name for p in (out / "comparison").iterdir()) == [
+    assert sorted(p.name for p in (out / "comparison").iterdir() if p.name != ".cabiso-output") == [
         "test0.png", "test1.png", "test2.png"]
 
 

@@ -63,7 +63,7 @@ def test_info_writes_csv_and_png(tmp_path, capsys):
     omega_dt = 2 * np.pi * 2.0 * 0.01
     assert data["arias_intensity_ms"] == pytest.approx(
         math.pi / (2 * G) * (0.2 * G) ** 2 * 2.0 / 2 * (1 - omega_dt**2 / 6), rel=1e-4)
-    assert sorted(p.name for p in out.iterdir()) == ["accelerogram.csv", "accelerogram.png"]
+    assert sorted(p.name for p in out.iterdir() if p.name != ".cabiso-output") == ["accelerogram.csv", "accelerogram.png"]
     with open(out / "accelerogram.csv") as handle:
         rows = list(csv.reader(handle))
     assert rows[0] == ["t_s", "acc_ms2"]

@@ -65,7 +65,7 @@ def test_out_writes_tables_histories_and_figures(record, tmp_path, capsys):
     out = tmp_path / "res"
     data = run_json(capsys, ["seismic", str(record), "--scale", "0.5", "1", "--out",
                              str(out)])
-    names = sorted(p.name for p in out.iterdir())
+    names = sorted(p.name for p in out.iterdir() if p.name != ".cabiso-output")
     assert names == ["history_sf0.5.csv", "history_sf1.csv", "ratio_trend.png",
                      "runs.csv", "seismic.png", "spectra.csv"]
     assert data["histories_written"] == [0.5, 1.0]

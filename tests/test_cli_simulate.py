@@ -57,3 +57,46 @@ def test_argument_errors_are_status_2(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["simulate", "--amplitude", "abc", "--frequency", "1"])
     assert exc.value.code == 2
+
+
+def test_usage_errors_are_one_line(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "--amplitude", "-0.01", "--frequency", "1"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "must be > 0" in err
+
+
+def test_out_under_a_file_is_refused_before_work(tmp_path, capsys):
+    blocker = tmp_path / "afile"
+    blocker.write_text("x")
+    assert main(["simulate", "--amplitude", "0.01", "--frequency", "1",
+                 "--out", str(blocker / "sub")]) == 2
+    assert "is a file, not a folder" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
+
+
+def test_rerun_replaces_an_earlier_output_folder_whole(tmp_path, capsys):
+    out = tmp_path / "res"
+    argv = ["simulate", "--amplitude", "0.01", "--frequency", "2", "--cycles", "2",
+            "--out", str(out)]
+    assert main(argv) == 0
+    (out / "stale_from_an_older_version.csv").write_text("old")
+    assert main(argv) == 0
+    assert not (out / "stale_from_an_older_version.csv").exists()
+    assert (out / "response.csv").exists()
+    # a folder cabiso did not write keeps the user's files
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep me")
+    assert main(argv[:-1] + [str(mine)]) == 0
+    assert (mine / "notes.txt").read_text() == "keep me" and (mine / "response.csv").exists()
+
+
+def test_integration_failure_is_one_line(tmp_path, capsys):
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text("[cabinet]\nmass = 1e-30\nisolators = 4\n")
+    assert main(["simulate", "--amplitude", "0.01", "--frequency", "1", "--cycles", "2",
+                 "--config", str(cfg)]) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "integration stopped early" in err

@@ -40,7 +40,7 @@ def test_synth_set_and_plot(tmp_path, capsys):
     png = tmp_path / "mean.png"
     data = run_json(capsys, ["synth", "--ag", "0.32", "--seed", "1", "--count", "3",
                              "--out", str(tmp_path / "acc.csv"), "--plot", str(png)])
-    assert sorted(p.name for p in tmp_path.iterdir()) == [
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name != ".cabiso-output") == [
         "acc_1.csv", "acc_2.csv", "acc_3.csv", "mean.png"]
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     check = data["compatibility"]

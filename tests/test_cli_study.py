@@ -156,5 +156,5 @@ def test_a_failure_keeps_the_old_report_and_leaves_nothing_half_written(
     with pytest.raises(RuntimeError, match="figure failed"):
         main(["study", "--quick", "--out", str(out)])
     assert (out / "report.html").read_text() == "old complete report"
-    assert sorted(p.name for p in out.iterdir()) == ["report.html"]   # no new CSV either
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]  # no staging left
+    assert sorted(p.name for p in out.iterdir() if p.name != ".cabiso-output") == ["report.html"]   # no new CSV either
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name != ".cabiso-output") == ["results"]  # no staging left

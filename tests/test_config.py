@@ -51,6 +51,8 @@ def test_round_trip_of_both_laws(tmp_path):
     (("fr = 0.005", 'fr = "a lot"'), "fr must be a number"),
     (("isolators = 4", "isolators = 2.5"), "isolators must be a whole number"),
     (("[cabinet]", "[cabinett]"), "unknown section [cabinett]"),
+    (("[cabinet]\nmass", "mass = 165.0\n[cabinet]\nmass"), "key 'mass' outside any section"),
+    (("fr = 0.005", "fr = 5"), "fr must be < 1"),
     (("ke = 1000.0", "ke = "), "not valid TOML"),
 ])
 def test_bad_files_name_the_key(tmp_path, edit, words):

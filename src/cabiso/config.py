@@ -88,6 +88,9 @@ def isolator_from_table(table: dict, source: str = "config") -> Isolator:
     _check_keys(source, "isolator", table, _ISOLATOR_COMMON + law_keys, _ISOLATOR_OPTIONAL)
     values = {k: _non_negative(source, "isolator", k, _number(source, "isolator", k, table[k]))
               for k in _ISOLATOR_COMMON + law_keys}
+    if values["fr"] >= 1:
+        raise InputError(f"{source}: [isolator] fr must be < 1 (a rolling friction "
+                         f"coefficient), got {values['fr']:g}")
     stroke = _positive(source, "isolator", "stroke",
                        _number(source, "isolator", "stroke", table.get("stroke", 0.05)))
     if law == "simplified":
@@ -103,7 +106,10 @@ def isolator_from_table(table: dict, source: str = "config") -> Isolator:
 
 def cabinet_from_dict(data: dict, source: str = "config") -> Cabinet:
     """Build a :class:`Cabinet` from a parsed cabinet file (a dict of tables)."""
-    for section in data:
+    for section, value in data.items():
+        if not isinstance(value, dict):
+            raise InputError(f"{source}: key {section!r} outside any section "
+                             "(put it under [cabinet] or [isolator])")
         if section not in ("cabinet", "isolator"):
             raise InputError(f"{source}: unknown section [{section}] (allowed: cabinet, isolator)")
     default = Cabinet()

@@ -14,6 +14,10 @@ class InputError(ValueError):
     """Bad user input: a file, a line, a key or a value that cannot be used."""
 
 
+class IntegrationError(RuntimeError):
+    """The integrator could not reach the end (step too small, or too many steps)."""
+
+
 def read_user_file(path, *, binary: bool = False):
     """The content of a user's file (text as UTF-8, or bytes), or InputError saying why."""
     path = Path(path)

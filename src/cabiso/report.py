@@ -144,6 +144,8 @@ def _findings(result) -> str:
                                                                  seis["acceleration_ratio"]))
     margin = stroke["margin_m"]
     ok = margin >= 0
+    amplified = [sc for sc, r in zip(seis["scales"], seis["acceleration_ratio"], strict=True)
+                 if math.isfinite(r) and r < 1]
     lo, hi = trade["band_hz"]
     cards = [
         _card("Resonance (sweep)", " / ".join(_hz(r["resonance_hz"])
@@ -158,7 +160,7 @@ def _findings(result) -> str:
         _card("Acceleration ratio", " / ".join(f"{r:.2f}" if math.isfinite(r) else "—"
                                                for r in seis["acceleration_ratio"]),
               f"peak ground / peak cabinet: {ratios}; &gt; 1 means the isolators reduce "
-              "the peak"),
+              "the peak", "bad" if amplified else "good"),
         _card("Stroke margin", _mm(margin),
               f"worst peak |d| {_mm(stroke['worst_peak_relative_displacement_m'])} "
               f"(SF {stroke['worst_scale']:g}) against the {_mm(stroke['stroke_m'])} stroke",
@@ -169,6 +171,10 @@ def _findings(result) -> str:
                f'{_mm(stroke["stroke_m"])} stroke at every scale factor.</p>' if not exceeded
                else f'<p class="verdict bad">The stroke ({_mm(stroke["stroke_m"])}) is '
                     f'exceeded at SF {", ".join(f"{s:g}" for s in exceeded)}.</p>')
+    if amplified:
+        verdict += (f'<p class="verdict bad">The cabinet\'s peak acceleration exceeds the '
+                    f'ground\'s at SF {", ".join(f"{sc:g}" for sc in amplified)}: there the '
+                    "isolators amplify the peak instead of reducing it.</p>")
     return f'<div class="cards">{"".join(cards)}</div>{verdict}'
 
 

@@ -14,6 +14,7 @@ from functools import cached_property
 
 import numpy as np
 
+from .errors import IntegrationError
 from .integrate import kernel
 from .motions.ground_motion import GroundMotion
 from .motions.harmonic import HarmonicMotion
@@ -38,10 +39,6 @@ def choose_method(method: str, rtol: float) -> int:
         return METHODS[method][0]
     except KeyError:
         raise ValueError(f"unknown method {method!r}; use 'auto', 'dp5' or 'bs3'") from None
-
-
-class IntegrationError(RuntimeError):
-    """The integrator could not reach the end (step too small, or too many steps)."""
 
 
 @dataclass(frozen=True)
@@ -218,6 +215,14 @@ class Response:
     def residual_displacement(self) -> float:
         """d at the last output time [m] (friction can hold the cabinet off-centre)."""
         return float(self.d[-1])
+
+    def peaks_after(self, t_start: float) -> dict:
+        """Peaks over the outputs at t >= t_start [s] (e.g. the last, steady cycle)."""
+        k = self.time >= t_start
+        return {"peak_relative_displacement_m": float(np.max(np.abs(self.d[k]))),
+                "peak_absolute_acceleration_ms2":
+                    float(np.max(np.abs(self.absolute_acceleration[k]))),
+                "peak_isolator_force_n": float(np.max(np.abs(self.force[k])))}
 
     def columns(self) -> dict:
         """Time histories as CSV columns, units in the names."""

@@ -10,9 +10,10 @@ from __future__ import annotations
 import argparse
 import importlib
 import pkgutil
+import signal
 import sys
 
-from ..errors import InputError
+from ..errors import InputError, IntegrationError
 
 
 def command_modules() -> list[str]:
@@ -21,10 +22,17 @@ def command_modules() -> list[str]:
                   if m.name != "common" and not m.name.startswith("_"))
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """argparse with usage errors on one line (and status 2), like every other error."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The argument parser; with ``only``, just that command's (a quicker start-up)."""
     from .. import __version__
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="cabiso",
         description="Seismic and vibration isolation of cabinets on hysteretic isolators.")
     parser.add_argument("--version", action="version", version=f"cabiso {__version__}")
@@ -45,11 +53,22 @@ def main(argv: list[str] | None = None) -> int:
     first = argv[0] if argv else None
     parser = build_parser(first if first in command_modules() else None)
     args = parser.parse_args(argv)
+    previous = signal.signal(signal.SIGTERM, _interrupt)  # clean up staging folders too
     try:
         return int(args.func(args) or 0)
     except InputError as exc:
         print(f"cabiso {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except IntegrationError as exc:
+        print(f"cabiso {args.command}: error: {exc} (check the cabinet's parameters and "
+              "the tolerances)", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("cabiso: interrupted", file=sys.stderr)
         return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt

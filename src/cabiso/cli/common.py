@@ -71,6 +71,14 @@ def finite(text: str) -> float:
     return value
 
 
+def tolerance(text: str) -> float:
+    """argparse type: a relative tolerance, 0 < rtol < 1."""
+    value = positive(text)
+    if value >= 1:
+        raise _arg_error(f"must be < 1, got {text}")
+    return value
+
+
 def positive_int(text: str) -> int:
     """argparse type: a whole number >= 1."""
     try:
@@ -100,25 +108,42 @@ def message(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
 
+#: Marks a folder that cabiso wrote whole, so a re-run may replace it whole.
+OUTPUT_MARKER = ".cabiso-output"
+
+
 def check_out_dir(path: str | os.PathLike) -> Path:
-    """Fail early (InputError) if ``path`` cannot become an output folder."""
+    """Fail early (InputError) unless an output folder can really be made at ``path``.
+
+    The path must not be a file nor lie under one, and the nearest existing folder
+    must accept a new entry (tried with a temporary folder: permission bits do not
+    stop root, a read-only file system does).
+    """
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise InputError(f"{path}: exists and is not a folder")
     parent = path if path.exists() else path.parent
     while not parent.exists():
         parent = parent.parent
-    if not os.access(parent, os.W_OK):
-        raise InputError(f"{path}: cannot write there (permission denied)")
+    if not parent.is_dir():
+        raise InputError(f"{path}: {parent} is a file, not a folder")
+    try:
+        probe = tempfile.mkdtemp(prefix=f".{path.name}.probe.", dir=parent)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write there ({exc.strerror or exc})") from None
+    os.rmdir(probe)
     return path
 
 
 @contextlib.contextmanager
 def output_dir(path: str | os.PathLike | None):
-    """Yield a staging folder whose files land in ``path`` only if the block succeeds.
+    """Yield a staging folder that becomes ``path`` only if the block succeeds.
 
-    Files are written into a temporary folder beside ``path`` and moved into place at
-    the end, so a failure never leaves half-written output. ``None`` yields ``None``.
+    Everything is written into a temporary folder beside ``path``; at the end it
+    replaces ``path`` whole when ``path`` is new, empty or an earlier cabiso output
+    (so no stale file of an earlier run survives), and otherwise its files are moved
+    into the existing folder one by one. A failure never leaves half-written output.
+    ``None`` yields ``None``.
     """
     if path is None:
         yield None
@@ -126,14 +151,25 @@ def output_dir(path: str | os.PathLike | None):
     target = check_out_dir(path)
     target.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+    old = None
     try:
         yield staging
-        target.mkdir(exist_ok=True)
-        for item in sorted(staging.rglob("*")):
-            dest = target / item.relative_to(staging)
-            if item.is_dir():
-                dest.mkdir(exist_ok=True)
-            else:
-                os.replace(item, dest)
+        (staging / OUTPUT_MARKER).write_text("written by cabiso; replaced whole on re-run\n")
+        ours = target.is_dir() and ((target / OUTPUT_MARKER).exists()
+                                    or not any(target.iterdir()))
+        if not target.exists() or ours:
+            if target.exists():
+                old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=target.parent))
+                os.replace(target, old / target.name)
+            os.replace(staging, target)
+        else:
+            for item in sorted(staging.rglob("*")):
+                dest = target / item.relative_to(staging)
+                if item.is_dir():
+                    dest.mkdir(exist_ok=True)
+                else:
+                    os.replace(item, dest)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)

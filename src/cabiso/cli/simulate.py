@@ -5,18 +5,9 @@ from __future__ import annotations
 from ..errors import InputError
 from ..motions.harmonic import HarmonicMotion
 from ..simulation import DEFAULT_ATOL, DEFAULT_RTOL, simulate
-from .common import (
-    add_common,
-    add_record_options,
-    cabinet_from_args,
-    emit,
-    finite,
-    message,
-    output_dir,
-    positive,
-    record_from_args,
-    write_csv,
-)
+from .common import (add_common, add_record_options, cabinet_from_args, emit, message,
+                     non_negative, output_dir, positive, record_from_args, tolerance,
+                     write_csv)
 
 
 def add_parser(subparsers):
@@ -25,19 +16,19 @@ def add_parser(subparsers):
         description="Simulate the cabinet (Eq. 10) under a harmonic ground motion "
                     "(Eq. 8-9), from rest relative to the ground, or under a record.")
     src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--amplitude", type=finite, metavar="M",
+    src.add_argument("--amplitude", type=positive, metavar="M",
                      help="ground displacement amplitude d_g [m]")
-    src.add_argument("--acceleration", type=finite, metavar="MS2",
+    src.add_argument("--acceleration", type=positive, metavar="MS2",
                      help="ground acceleration amplitude a_g [m/s^2] (Eq. 8)")
     src.add_argument("--record", metavar="FILE", help="accelerogram file (any supported format)")
     p.add_argument("--frequency", type=positive, metavar="HZ",
                    help="forcing frequency f [Hz] (harmonic input)")
     p.add_argument("--cycles", type=positive, default=20.0, help="harmonic cycles (default 20)")
-    p.add_argument("--scale", type=finite, default=1.0, help="record scale factor (default 1)")
+    p.add_argument("--scale", type=positive, default=1.0, help="record scale factor (default 1)")
     add_record_options(p, "--record")
-    p.add_argument("--free-vibration", type=float, default=0.0, metavar="S",
+    p.add_argument("--free-vibration", type=non_negative, default=0.0, metavar="S",
                    help="seconds of zero input after the motion (default 0)")
-    p.add_argument("--rtol", type=positive, default=DEFAULT_RTOL,
+    p.add_argument("--rtol", type=tolerance, default=DEFAULT_RTOL,
                    help=f"relative tolerance (default {DEFAULT_RTOL:g})")
     p.add_argument("--atol", type=positive, default=DEFAULT_ATOL,
                    help=f"absolute tolerance on d [m], d' [m/s], w (default {DEFAULT_ATOL:g})")
@@ -61,8 +52,6 @@ def _motion(args):
 def run(args) -> int:
     cabinet = cabinet_from_args(args)
     motion = _motion(args)
-    if args.free_vibration < 0:
-        raise InputError(f"--free-vibration must be >= 0 [s], got {args.free_vibration:g}")
     with output_dir(args.out) as out:
         response = simulate(cabinet, motion, rtol=args.rtol, atol=args.atol,
                             free_vibration=args.free_vibration)
@@ -74,6 +63,8 @@ def run(args) -> int:
                               "cycles": motion.cycles}}
             title = (f"harmonic d_g = {1e3 * motion.displacement_amplitude:.3g} mm, "
                      f"f = {motion.frequency:g} Hz")
+            # the whole run's peaks include the start-up transient; the last cycle's do not
+            data["last_cycle"] = response.peaks_after(motion.duration - motion.period)
         else:
             data = {"input": {"kind": "record", **motion.describe()}}
             title = f"{motion.station} {motion.component}".strip() or motion.source
@@ -84,12 +75,21 @@ def run(args) -> int:
             write_csv(out / "response.csv", response.columns())
             save(response_figure(response, title), out / "response.png")
             message(f"wrote response.csv, response.png to {args.out}")
-    emit(args, data,
+    lines = ""
+    if "last_cycle" in data:
+        last = data["last_cycle"]
+        lines = (f"last cycle: peak relative displacement "
+                 f"{1e3 * last['peak_relative_displacement_m']:.3f} mm, peak absolute "
+                 f"acceleration {last['peak_absolute_acceleration_ms2']:.4f} m/s^2\n"
+                 "whole run (start-up transient included):\n")
+    residual = not isinstance(motion, HarmonicMotion) or args.free_vibration > 0
+    final = "residual displacement       " if residual else "displacement at the end     "
+    emit(args, data, lines +
          f"peak relative displacement  {1e3 * summary['peak_relative_displacement_m']:.3f} mm"
          f" (stroke {1e3 * summary['stroke_m']:.0f} mm"
          f"{', EXCEEDED' if summary['stroke_exceeded'] else ''})\n"
          f"peak absolute acceleration  {summary['peak_absolute_acceleration_ms2']:.4f} m/s^2\n"
          f"peak isolator force         {summary['peak_isolator_force_n']:.3f} N\n"
-         f"residual displacement       {1e3 * summary['residual_displacement_m']:.3f} mm\n"
+         f"{final}{1e3 * summary['residual_displacement_m']:.3f} mm\n"
          f"energy balance error        {summary['energy_balance_error']:.2e}")
     return 0

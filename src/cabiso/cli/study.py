@@ -9,9 +9,7 @@ existing folder keeps its old report until the new one is complete.
 
 from __future__ import annotations
 
-import os
 import shlex
-import tempfile
 from pathlib import Path
 
 from . import common
@@ -42,28 +40,6 @@ def add_parser(subparsers):
     p.set_defaults(func=run, out=DEFAULT_OUT)
 
 
-def check_writable(path) -> None:
-    """Fail early (InputError) unless an output folder can really be made at ``path``.
-
-    Beyond :func:`cabiso.cli.common.check_out_dir`, the nearest existing folder must be
-    a folder and must accept a new entry (tried with a temporary folder: permission
-    bits do not stop root, a read-only file system does).
-    """
-    from ..errors import InputError
-
-    path = common.check_out_dir(path)
-    parent = path if path.exists() else path.parent
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir():
-        raise InputError(f"{path}: {parent} is a file, not a folder")
-    try:
-        probe = tempfile.mkdtemp(prefix=f".{path.name}.probe.", dir=parent)
-    except OSError as exc:
-        raise InputError(f"{path}: cannot write there ({exc.strerror or exc})") from None
-    os.rmdir(probe)
-
-
 def command_line(args) -> str:
     """The canonical command line of ``args`` (as the report records it)."""
     parts = ["cabiso", "study"]
@@ -82,7 +58,7 @@ def run(args) -> int:
     from ..study import StudySettings, run_study
 
     # every input is checked before any work
-    check_writable(args.out)
+    common.check_out_dir(args.out)
     cabinet = common.cabinet_from_args(args)
     record = None
     if args.record is not None:

@@ -54,6 +54,9 @@ def run(args) -> int:
 
     if args.fmax < args.fmin:
         raise InputError(f"--fmax ({args.fmax:g}) must be >= --fmin ({args.fmin:g})")
+    if args.fmax > args.fmin and args.df > args.fmax - args.fmin:
+        raise InputError(f"--df {args.df:g} Hz is wider than --fmin..--fmax "
+                         f"({args.fmin:g}-{args.fmax:g} Hz): a sweep needs several points")
     if (args.fmax - args.fmin) / args.df > 10000:
         raise InputError(f"--df {args.df:g} gives more than 10000 frequencies")
     if args.samples_per_cycle < 8:

@@ -21,6 +21,8 @@ import math
 import os
 from pathlib import Path
 
+import numpy as np
+
 from ...errors import InputError
 from ..ground_motion import GroundMotion
 from . import _text, cosmos, esm, peer, seismo, text
@@ -86,9 +88,18 @@ def read_record(path: str | os.PathLike, *, dt: float | None = None,
     raw = _text.read_bytes(path)
     name, lines = _detect(path, raw)
     if name == "obspy":
-        return seismo.read(path, dt, units)
-    module = dict(_TEXT_FORMATS).get(name, text)
-    return module.read(path, lines, dt, units)
+        motion = seismo.read(path, dt, units)
+    else:
+        motion = dict(_TEXT_FORMATS).get(name, text).read(path, lines, dt, units)
+    if motion.pga_g > MAX_PLAUSIBLE_G:
+        k = int(np.argmax(np.abs(motion.acceleration)))
+        raise InputError(f"{path.name}: sample {k + 1} is {motion.pga_g:.3g} g, beyond any "
+                         f"ground motion (> {MAX_PLAUSIBLE_G:g} g): check the units (--units)")
+    return motion
+
+
+#: Peak ground acceleration above which a record is taken as misread [g].
+MAX_PLAUSIBLE_G = 100.0
 
 
 __all__ = ["UNITS", "detect_format", "read_record"]

@@ -6,6 +6,7 @@ is one, the line (1-based), e.g. ``RSN292.AT2: line 57: 'abc' is not a number``.
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
@@ -80,6 +81,9 @@ def numbers(path: Path, lineno: int, text: str) -> list[float]:
                 or any(p[0] not in "+-" for p in parts[1:])):
             raise InputError(f"{path.name}: line {lineno}: {token!r} is not a number")
         values.extend(float(p.replace("D", "E").replace("d", "e")) for p in parts)
+    for value in values:
+        if not math.isfinite(value):
+            raise InputError(f"{path.name}: line {lineno}: non-finite value {value}")
     return values
 
 

@@ -138,7 +138,7 @@ def _time_step(path, real_line, reals, npts, dt):
     if dt is None:
         raise InputError(f"{where} value 34 gives dt = {header_dt:g} s but value 35, the "
                          f"record length {length:g} s for {npts} samples, gives "
-                         f"dt = {length_dt:g} s; give dt")
+                         f"dt = {length_dt:g} s; give dt (--dt)")
     return dt, (f"dt = {dt:g} s as given: the header's dt = {header_dt:g} s (value 34) "
                 f"disagrees with its length {length:g} s (value 35)",)
 

@@ -52,7 +52,7 @@ def read(path: Path, dt: float | None, units: str | None) -> GroundMotion:
         samples = trace.data.astype(float) * float(trace.stats.calib)
     elif units is None:
         raise InputError(f"{path.name}: {fmt or 'this'} file does not state the units of its "
-                         "samples; give units (g, m/s2 or cm/s2)")
+                         "samples; give units (--units g, m/s2, cm/s2 or mm/s2)")
     else:
         found = units
         samples = trace.data.astype(float)

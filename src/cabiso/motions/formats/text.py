@@ -37,7 +37,7 @@ def header_units(path: Path, header: list[tuple[int, str]]) -> str | None:
     if len(found) > 1:
         first = min(found.values())
         raise InputError(f"{path.name}: line {first}: header names several acceleration "
-                         f"units ({', '.join(found)}); give units")
+                         f"units ({', '.join(found)}); give units (--units)")
     return next(iter(found), None)
 
 
@@ -80,14 +80,14 @@ def read(path: Path, lines: list[str], dt: float | None, units: str | None) -> G
     if found is None:
         if units is None:
             raise InputError(f"{path.name}: the units of acceleration are not in the "
-                             "header; give units (g, m/s2 or cm/s2)")
+                             "header; give units (--units g, m/s2, cm/s2 or mm/s2)")
         found = units
     else:
         found = _text.check_file_units(path, header[0][0], found, units)
     start_time = 0.0
     if ncols == 1:
         if dt is None:
-            raise InputError(f"{path.name}: one column of acceleration: give dt (the "
+            raise InputError(f"{path.name}: one column of acceleration: give dt (--dt; the "
                              "time step [s])")
         time_step = dt
         acc = data[:, 0]
