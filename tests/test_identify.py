@@ -61,3 +61,21 @@ def test_no_contact_tests_leave_fr_unidentified():
 def test_unknown_model():
     with pytest.raises(InputError, match="unknown model 'spline'"):
         identify([], "spline")
+
+
+def test_confidence_intervals_cover_the_truth_at_about_95_percent():
+    """Over independent noisy tests the 95 % intervals must contain the true values about
+    95 % of the time (intervals that ignored the correlation the smoothing differentiator
+    puts into the residuals missed 3 of the 6 parameters of one such test)."""
+    iso = Isolator.wrs_btu()
+    truth = {"ke": iso.ke, "knl": iso.knl, "sigma_v": iso.sigma_v, "fr": iso.fr,
+             "rho": iso.rho, "kw": iso.kw}
+    covered = total = 0
+    for seed in range(1, 7):
+        test = reduce_rig_test(synthesize_rig_test(iso, 0.03, 0.5, seed=seed))
+        fit = identify([test])
+        for key, value in truth.items():
+            half = fit.confidence_95[key]
+            covered += abs(fit.parameters[key] - value) <= half
+            total += 1
+    assert covered / total >= 0.85, f"{covered} of {total} intervals cover the truth"

@@ -25,10 +25,11 @@ Models
   the ``wrs-btu`` optimum (b = 1, n = 1 is Eq. 4).
 
 Uncertainty: the Jacobian J of the full nonlinear residual at the optimum (linear
-columns exactly, the law's parameters by central finite differences), covariance
-sigma^2 (J^T J)^-1 with sigma^2 = RSS / (m - p); 95 % half-widths 1.96 sqrt(diag).
-They assume independent residuals, which smoothing and model error violate, so read
-them as lower bounds. Per-test NRMSE = RMS residual / (max F - min F) of that test.
+columns exactly, the law's parameters by central finite differences) and a covariance
+robust to correlated residuals (Newey-West, Bartlett weights, the lag window from the
+residuals' own autocorrelation), since the smoothing differentiator of the rig
+reduction correlates neighbouring residuals; 95 % half-widths 1.96 sqrt(diag). A bias
+of the reduction itself (e.g. of the smoothed velocity) is not covered. Per-test NRMSE = RMS residual / (max F - min F) of that test.
 Model choice: AIC = m ln(RSS/m) + 2p and BIC = m ln(RSS/m) + p ln m (lower is better).
 """
 
@@ -206,6 +207,43 @@ def _search_rho(prob) -> float:
     return math.exp(best.x) if best.fun <= values[k] else math.exp(grid[k])
 
 
+def _correlation_lags(resid, blocks, limit: int = 2000) -> int:
+    """Twice the first lag at which the residuals' autocorrelation falls below 0.1."""
+    acf_lag = 1
+    for r in blocks:
+        e = resid[r] - resid[r].mean()
+        n = e.size
+        spec = np.fft.rfft(e, 2 * n)
+        acf = np.fft.irfft(spec * np.conj(spec))[: min(n, limit)]
+        if acf[0] <= 0:
+            continue
+        below = np.flatnonzero(acf / acf[0] < 0.1)
+        acf_lag = max(acf_lag, int(below[0]) if below.size else min(n, limit))
+    return min(2 * acf_lag, limit)
+
+
+def _hac_covariance(jac, resid, blocks) -> np.ndarray:
+    """Parameter covariance robust to correlated residuals (Newey & West 1987).
+
+    (J^T J)^-1 S (J^T J)^-1 with S = sum over lags |l| <= L of Bartlett-weighted
+    cross-products of the score rows e_t J_t, within each test; L from the residuals'
+    autocorrelation (:func:`_correlation_lags`); ``blocks`` are the tests' row slices. With L = 0 it is the usual
+    sigma^2 (J^T J)^-1 for independent residuals, up to the factor m / (m - p).
+    """
+    scale = np.linalg.norm(jac, axis=0)
+    scale[scale == 0] = 1.0
+    js = jac / scale
+    g = js * resid[:, None]
+    lags = _correlation_lags(resid, blocks)
+    meat = g.T @ g
+    for lag in range(1, lags + 1):
+        weight = 1.0 - lag / (lags + 1.0)
+        cross = sum(g[r][lag:].T @ g[r][:-lag] for r in blocks if r.stop - r.start > lag)
+        meat += weight * (cross + cross.T)
+    bread = np.linalg.pinv(js.T @ js)
+    return bread @ meat @ bread / np.outer(scale, scale)
+
+
 def _result(prob, model, law, law_of, theta, steps, coef, resid):
     names = list(LINEAR if prob.has_fr else LINEAR[:4])
     values = {k: float(v) for k, v in zip(names, coef)}
@@ -227,10 +265,11 @@ def _result(prob, model, law, law_of, theta, steps, coef, resid):
     all_names = names + theta_names
     m, p = prob.m, jac.shape[1]
     rss = float(resid @ resid)
-    sigma2 = rss / max(m - p, 1)
-    scale = np.linalg.norm(jac, axis=0)
-    scale[scale == 0] = 1.0
-    cov = sigma2 * np.linalg.pinv((jac / scale).T @ (jac / scale)) / np.outer(scale, scale)
+    blocks, start = [], 0      # each test's rows in the stacked residual
+    for r in prob.ranges:
+        blocks.append(slice(start, start + r.stop - r.start))
+        start += r.stop - r.start
+    cov = _hac_covariance(jac, resid, blocks)
     if model == "wrs-btu":
         parameters = {**values, "rho": float(theta[0])}
         cov_out, out_names = cov, all_names

@@ -149,7 +149,8 @@ class SweepPoint:
         Work of the effective force over the same cycle [J] (equals the above in
         steady state: a check).
     equivalent_stiffness_n_per_m : float
-        k_eq = Re(n P_F / D), all isolators [N/m].
+        k_eq = Re(n P_F / D), all isolators [N/m]; NaN while friction holds the cabinet
+        for the whole cycle.
     equivalent_damping : float
         E / (2 pi k_eq |D|^2) [-].
     steady_state : bool
@@ -275,7 +276,9 @@ def _point_from_cycle(response, n, frequency_hz, omega, ground_m, ground_ms2, re
     e_cycle = float(dissipated[-1] - dissipated[0])
     e_input = float(energy["input"][last][-1] - energy["input"][last][0])
     d = response.d[last]
-    k_eq = float(np.real(cab.isolators * force / rel)) if abs(rel) > 0 else math.nan
+    # a cabinet held by friction all cycle has no secant stiffness to speak of
+    moving = bool(np.any(response.mode[last] != 0)) and abs(rel) > 0
+    k_eq = float(np.real(cab.isolators * force / rel)) if moving else math.nan
     damping = e_cycle / (2 * math.pi * k_eq * abs(rel) ** 2) if k_eq > 0 else math.nan
     return SweepPoint(
         frequency_hz=float(frequency_hz), ground_displacement_m=float(ground_m),
@@ -289,7 +292,8 @@ def _point_from_cycle(response, n, frequency_hz, omega, ground_m, ground_ms2, re
         peak_relative_displacement_m=float(np.max(np.abs(d))),
         peak_isolator_force_n=float(np.max(np.abs(response.force[last]))),
         energy_per_cycle_j=e_cycle, energy_input_per_cycle_j=e_input,
-        equivalent_stiffness_n_per_m=k_eq, equivalent_damping=float(damping), steady_state=bool(steady), cycles=int(cycles),
+        equivalent_stiffness_n_per_m=k_eq, equivalent_damping=float(damping),
+        steady_state=bool(steady), cycles=int(cycles),
         change=float(change))
 
 

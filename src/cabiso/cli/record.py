@@ -22,7 +22,7 @@ def add_parser(subparsers):
     info = actions.add_parser(
         "info", help="format, sampling, metadata, PGA, Arias intensity, D5-95",
         description="Read a record and summarise it: format, time step, samples, "
-                    "duration, PGA, Arias intensity and 5-95 %% significant duration.")
+                    "duration, PGA, Arias intensity and 5-95 % significant duration.")
     info.add_argument("file", metavar="FILE", help="record (AT2, ESM, COSMOS V2, CSV/text, "
                                                    "miniSEED/SAC/K-NET with cabiso[seismo])")
     common.add_record_options(info)

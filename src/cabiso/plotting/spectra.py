@@ -7,8 +7,8 @@ import numpy as np
 from ..system import STANDARD_GRAVITY
 
 _QUANTITIES = {
-    "SA": ("sa_ms2", "true absolute acceleration SA [g]", 1.0 / STANDARD_GRAVITY),
-    "PSA": ("psa_ms2", "pseudo-acceleration PSA [g]", 1.0 / STANDARD_GRAVITY),
+    "SA": ("sa_ms2", "spectral acceleration [g]", 1.0 / STANDARD_GRAVITY),
+    "PSA": ("psa_ms2", "spectral acceleration [g]", 1.0 / STANDARD_GRAVITY),
     "SD": ("sd_m", "relative displacement SD [mm]", 1e3),
     "SV": ("sv_ms", "relative velocity SV [m/s]", 1.0),
     "PSV": ("psv_ms", "pseudo-velocity PSV [m/s]", 1.0),
