@@ -127,7 +127,6 @@ def test_result_object_and_defaults():
     np.testing.assert_allclose(spec.psv_ms, (2 * np.pi / spec.periods_s) * spec.sd_m)
     d = spec.to_dict()
     assert set(d) >= {"periods_s", "sa_ms2", "psa_ms2", "sd_m", "sv_ms", "psv_ms", "damping"}
-    assert spec.SA is spec.sa_ms2
     with pytest.raises(ValueError):
         spec.sa_ms2[0] = 1.0
     assert default_periods(10).size == 10

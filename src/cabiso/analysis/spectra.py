@@ -90,32 +90,6 @@ class ResponseSpectrum:
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
 
-    # Short aliases in the usual notation.
-    @property
-    def SD(self) -> np.ndarray:  # noqa: N802
-        """Peak relative displacement [m]."""
-        return self.sd_m
-
-    @property
-    def SV(self) -> np.ndarray:  # noqa: N802
-        """Peak relative velocity [m/s]."""
-        return self.sv_ms
-
-    @property
-    def PSV(self) -> np.ndarray:  # noqa: N802
-        """Pseudo-velocity [m/s]."""
-        return self.psv_ms
-
-    @property
-    def SA(self) -> np.ndarray:  # noqa: N802
-        """Peak true absolute acceleration [m/s^2]."""
-        return self.sa_ms2
-
-    @property
-    def PSA(self) -> np.ndarray:  # noqa: N802
-        """Pseudo-acceleration [m/s^2]."""
-        return self.psa_ms2
-
     def to_dict(self) -> dict:
         """JSON-ready dict with unit-bearing keys."""
         return {
