@@ -217,6 +217,11 @@ class Isolator:
                          law.A, law.beta, law.gamma, law.n], dtype=np.float64)
 
 
+#: Units of the isolator coefficients, by their names in the cabinet file.
+PARAMETER_UNITS = {"ke": "N/m", "knl": "N/m^3", "sigma_v": "N s/m", "fr": "-", "rho": "1/m",
+                   "kw": "N", "bw_a": "1/m", "bw_beta": "1/m", "bw_gamma": "1/m", "bw_n": "-",
+                   "stroke": "m"}
+
 #: Published calibrations, keyed by source, with their citation.
 PUBLISHED = {
     "dimassa2014_table1": {
@@ -224,8 +229,7 @@ PUBLISHED = {
                     "Isolation: Numerical and Experimental Investigation', Table I",
         "parameters": {"ke": 1000.0, "knl": 9.0e5, "sigma_v": 90.0, "fr": 0.005,
                        "rho": 800.0, "kw": 6.25},
-        "units": {"ke": "N/m", "knl": "N/m^3", "sigma_v": "N s/m", "fr": "-",
-                  "rho": "1/m", "kw": "N"},
+        "units": {k: PARAMETER_UNITS[k] for k in ("ke", "knl", "sigma_v", "fr", "rho", "kw")},
     },
 }
 

@@ -8,6 +8,7 @@ from ..analysis.cycles import cycle_table
 from ..config import cabinet_to_toml
 from ..errors import InputError
 from ..identify import MODELS, identify
+from ..isolators import PARAMETER_UNITS
 from ..plotting import figure, save
 from ..plotting.characterisation import plot_fit, plot_metrics_vs_amplitude, plot_residuals
 from .common import (
@@ -56,7 +57,11 @@ def run(args) -> int:
             ax_k, _ = plot_metrics_vs_amplitude(table)
             save(ax_k.figure, out / "metrics_vs_amplitude.png")
     p = fit.parameters
-    lines = [f"model {fit.model}: " + ", ".join(f"{k} = {v:.6g}" for k, v in p.items())]
+    lines = [f"model {fit.model} (95 % intervals):"]
+    for key, value in p.items():
+        half = fit.confidence_95.get(key)
+        spread = f" +- {half:.3g}" if half is not None else " (not identified)"
+        lines.append(f"  {key:8s} = {value:.6g}{spread} {PARAMETER_UNITS.get(key, '')}")
     lines += [f"  {t.source}: NRMSE {t.nrmse:.4f}" for t in fit.tests]
     emit(args, data, "\n".join(lines))
     return 0

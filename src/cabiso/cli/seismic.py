@@ -139,8 +139,9 @@ def _write(out, result, kept):
 
 
 def _name(motion) -> str:
+    """Event, station and component, or the format when the file says none."""
     return " ".join(x for x in (motion.event, motion.station, motion.component) if x) \
-        or motion.source
+        or f"{motion.format} record"
 
 
 def _human(args, result, kept) -> str:
