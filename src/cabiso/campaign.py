@@ -1,0 +1,764 @@
+"""Campaigns: many cabinet/isolator variants x many records x many scale factors.
+
+A campaign file (TOML) describes a grid of seismic runs; the grid can be run on one
+machine, or split into shards that run anywhere (a cluster's job array, several
+workstations sharing a folder) and are merged into one table afterwards. Layout::
+
+    [campaign]
+    name = "wrs-btu design space"
+    stroke = 0.05               # m, allowable displacement (optional)
+    free_vibration_s = 5.0      # zero-input tail after each record [s] (optional)
+    rtol = 1e-6                 # integrator tolerance (optional)
+
+    [cabinet]                   # the base cabinet (optional; as in a cabinet file)
+    mass = 165.0
+    isolators = 4
+
+    [isolator]                  # the base isolator (optional; as in a cabinet file)
+    ...
+
+    [vary]                      # optional: values of cabinet/isolator keys
+    mass = [120.0, 165.0, 220.0]
+    kw = [3.0, 6.25, 12.5]
+
+    [records]
+    files = ["../records/RSN292_ITALY_A-STU270.AT2"]   # relative to the campaign file
+    dt_s = 0.01                 # and units = "g": only for files that do not say
+    synthetic = {code = "ec8", type = 1, ground = "B", ag_g = 0.32, seeds = [1, 2, 3],
+                 duration_s = 20}   # optional also: stationary_s, rise_s, dt_s, damping
+    scales = [0.5, 1.0, 1.5]
+
+The base sections follow :mod:`cabiso.config` (a section present must be complete, an
+absent one takes the paper's values). The cases are the product of the ``[vary]``
+values (in the file's order), the records (files, then synthetic seeds) and the scale
+factors, the last varying fastest. Each case has an index and an id
+``c<index>-<hash>``, the hash being a short SHA-256 of its parameters, so the split
+and the merge are deterministic. Case ``i`` belongs to shard ``i mod N + 1`` of ``N``
+(round-robin, so every shard gets a similar mix).
+
+:func:`run_shard` runs the cases of one shard with
+:func:`cabiso.analysis.seismic.seismic_response` (no spectra), one call per (cabinet,
+record) pair with all its scale factors, the pairs spread over threads by
+:func:`cabiso.parallel.map_cases`. :func:`write_shard` writes ``shard-K-of-N.csv``
+and then its sidecar ``shard-K-of-N.json`` (the campaign hash, the case ids), each
+by an atomic rename: a shard whose sidecar is there is complete. :func:`merge` reads a
+folder of shards, checks that they come from one campaign (same hash), one split
+(same N) and hold every case exactly once, and returns one table.
+
+The campaign hash is the SHA-256 of the campaign file and of every record file it
+names, so shards run against an edited file or a different record are refused.
+Synthetic records are regenerated from their seed by every shard (numpy's seeded
+generator: identical with the same numpy version).
+
+Running on many machines
+------------------------
+The shards are independent processes that share nothing but the output folder.
+A SLURM job array, 1-based to match ``--shard K/N``::
+
+    #!/bin/sh
+    #SBATCH --array=1-20
+    #SBATCH --cpus-per-task=8
+    cabiso campaign run design.toml --shard $SLURM_ARRAY_TASK_ID/20 --out /shared/runs
+
+then, once all have finished, ``cabiso campaign merge /shared/runs --out table.csv``
+(a missing or failed shard is named). Several workstations sharing a folder, with
+GNU parallel::
+
+    parallel -S host1,host2,host3 --workdir /shared/study \\
+        cabiso campaign run design.toml --shard {}/12 --out runs ::: $(seq 12)
+
+or on one machine, one process per shard and one thread each::
+
+    seq 4 | xargs -P 4 -I{} cabiso campaign run design.toml --shard {}/4 --workers 1 --out runs
+
+A shard that failed is simply run again with the same ``--shard K/N``; its files are
+replaced whole. ``cabiso campaign plan`` tells the number of cases and suggests N.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import itertools
+import json
+import math
+import os
+import re
+import tempfile
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .config import cabinet_from_dict, cabinet_to_toml
+from .errors import InputError, read_user_file
+from .system import STANDARD_GRAVITY, Cabinet
+
+#: Keys of ``[vary]``: cabinet and isolator keys, with their column names (units).
+VARY_COLUMNS = {
+    "mass": "mass_kg", "isolators": "isolators", "gravity": "gravity_ms2",
+    "ke": "ke_n_per_m", "knl": "knl_n_per_m3", "sigma_v": "sigma_v_n_s_per_m",
+    "fr": "fr", "kw": "kw_n", "stroke": "stroke_m", "rho": "rho_per_m",
+    "bw_a": "bw_a_per_m", "bw_beta": "bw_beta_per_m", "bw_gamma": "bw_gamma_per_m",
+    "bw_n": "bw_n",
+}
+_CABINET_KEYS = ("mass", "isolators", "gravity")
+_LAW_ONLY = {"simplified": ("bw_a", "bw_beta", "bw_gamma", "bw_n"),
+             "bouc-wen": ("rho",)}
+#: Result columns of every row, after the case parameters [units in the names].
+RESULT_COLUMNS = ("pga_ms2", "peak_cabinet_acceleration_ms2", "acceleration_ratio",
+                  "peak_relative_displacement_m", "residual_displacement_m",
+                  "peak_isolator_force_n", "stroke_m", "stroke_exceeded",
+                  "energy_balance_error")
+_TEXT_COLUMNS = ("case_id", "record")
+_INT_COLUMNS = ("case_index", "isolators")
+_BOOL_COLUMNS = ("stroke_exceeded",)
+#: Integrator work per record sample on one core, measured here (plan's estimate) [s].
+SECONDS_PER_SAMPLE = 0.5e-6
+#: Work per shard that ``plan`` aims at [core-seconds].
+TARGET_SHARD_CORE_S = 600.0
+_SHARD_NAME = re.compile(r"^shard-(\d+)-of-(\d+)\.(csv|json)$")
+_SYNTHETIC_KEYS = {"code": "ec8", "type": None, "ground": None, "ag_g": None, "seeds": None,
+                   "duration_s": 20.0, "stationary_s": 10.0, "rise_s": 2.0, "dt_s": 0.01,
+                   "damping": 0.05}
+
+
+@dataclass(frozen=True)
+class RecordSpec:
+    """One ground motion of a campaign: a record file or a synthetic seed.
+
+    Attributes
+    ----------
+    label : str
+        The file as written in the campaign, or ``ec8 T1 B 0.32g seed 1``.
+    key : dict
+        Everything that defines the motion (hashed into the case ids).
+    path : Path or None
+        The record file (None for a synthetic motion).
+    """
+
+    label: str
+    key: dict
+    path: Path | None = None
+    _motion: object = field(default=None, repr=False, compare=False)
+
+    @property
+    def npts(self) -> int:
+        """Number of samples [-]."""
+        if self._motion is not None:
+            return self._motion.npts
+        return int(round(self.key["duration_s"] / self.key["dt_s"])) + 1
+
+    @property
+    def time_step(self) -> float:
+        """Sampling interval [s]."""
+        return self._motion.time_step if self._motion is not None else self.key["dt_s"]
+
+    def motion(self):
+        """The :class:`~cabiso.motions.ground_motion.GroundMotion` (synthesised if so)."""
+        if self._motion is not None:
+            return self._motion
+        from .motions.synthetic import synthesize_ec8
+        k = self.key
+        return synthesize_ec8(k["type"], k["ground"], k["ag_g"] * STANDARD_GRAVITY,
+                              damping=k["damping"], duration_s=k["duration_s"],
+                              stationary_s=k["stationary_s"], rise_s=k["rise_s"],
+                              dt=k["dt_s"], seed=k["seed"])
+
+
+@dataclass(frozen=True)
+class Case:
+    """One run of a campaign: a cabinet variant under one record at one scale factor.
+
+    Attributes
+    ----------
+    index : int
+        Position in the grid [-].
+    case_id : str
+        ``c<index>-<hash of the parameters>``.
+    variant : int
+        Index of the cabinet variant (the ``[vary]`` combination) [-].
+    params : dict
+        The varied values, by ``[vary]`` key.
+    record : int
+        Index into :attr:`Campaign.records` [-].
+    scale : float
+        Scale factor [-].
+    """
+
+    index: int
+    case_id: str
+    variant: int
+    params: dict
+    record: int
+    scale: float
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """A validated campaign file (see the module docstring).
+
+    Attributes
+    ----------
+    name : str
+        The campaign's name (default: the file's stem).
+    path : Path
+        The campaign file.
+    campaign_hash : str
+        SHA-256 of the campaign file and of its record files (hex).
+    tables : dict
+        The base ``cabinet`` and ``isolator`` tables (the paper's where absent).
+    vary : dict
+        ``[vary]`` key -> tuple of values, in the file's order.
+    records : tuple of RecordSpec
+        Files, then synthetic seeds.
+    scales : tuple of float
+        Scale factors [-].
+    stroke_m : float or None
+        Allowable displacement that overrides the isolator's [m].
+    free_vibration_s : float or None
+        Zero-input tail after each record [s] (None: the seismic default).
+    rtol : float or None
+        Integrator tolerance (None: the default).
+    """
+
+    name: str
+    path: Path
+    campaign_hash: str
+    tables: dict
+    vary: dict
+    records: tuple
+    scales: tuple
+    stroke_m: float | None = None
+    free_vibration_s: float | None = None
+    rtol: float | None = None
+
+    @property
+    def columns(self) -> dict:
+        """``[vary]`` key -> column name with its unit."""
+        return {k: VARY_COLUMNS[k] for k in self.vary}
+
+    @property
+    def variants(self) -> list[dict]:
+        """The ``[vary]`` combinations, in grid order (one empty dict without ``[vary]``)."""
+        keys = list(self.vary)
+        return [dict(zip(keys, values))
+                for values in itertools.product(*(self.vary[k] for k in keys))]
+
+    def cabinet(self, params: dict) -> Cabinet:
+        """The cabinet of the base tables with the varied values ``params``."""
+        tables = {name: dict(table) for name, table in self.tables.items()}
+        for key, value in params.items():
+            tables["cabinet" if key in _CABINET_KEYS else "isolator"][key] = value
+        return cabinet_from_dict(tables, f"{self.path} [vary] {params}")
+
+    def cases(self) -> tuple:
+        """Every case, in grid order (variants, then records, then scale factors)."""
+        out = []
+        grid = itertools.product(enumerate(self.variants), enumerate(self.records),
+                                 self.scales)
+        for index, ((v, params), (r, record), scale) in enumerate(grid):
+            key = {"params": params, "record": record.key, "scale": scale}
+            digest = hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()
+            out.append(Case(index=index, case_id=f"c{index}-{digest[:8]}", variant=v,
+                            params=params, record=r, scale=scale))
+        return tuple(out)
+
+    def plan(self) -> dict:
+        """Grid, case count, estimated work and a suggested number of shards, JSON-ready."""
+        cases = len(self.variants) * len(self.records) * len(self.scales)
+        tail = self.free_vibration_s
+        if tail is None:
+            from .analysis.seismic import DEFAULT_FREE_VIBRATION_S
+            tail = DEFAULT_FREE_VIBRATION_S
+        samples = len(self.variants) * len(self.scales) * sum(
+            r.npts + math.ceil(tail / r.time_step) for r in self.records)
+        core_s = samples * SECONDS_PER_SAMPLE
+        return {
+            "campaign": self.name, "file": str(self.path), "campaign_hash": self.campaign_hash,
+            "cases": cases, "variants": len(self.variants), "records": len(self.records),
+            "runs_per_record": len(self.scales),
+            "vary": {self.columns[k]: list(v) for k, v in self.vary.items()},
+            "record_labels": [r.label for r in self.records], "scales": list(self.scales),
+            "samples": samples, "estimated_core_s": core_s,
+            "suggested_shards": max(1, min(cases, math.ceil(core_s / TARGET_SHARD_CORE_S))),
+        }
+
+
+def _where(path, section, key=None) -> str:
+    return f"{path}: [{section}]" + (f" {key}" if key is not None else "")
+
+
+def _number(path, section, key, value, *, positive=False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{_where(path, section, key)} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value) or (positive and value <= 0):
+        raise InputError(f"{_where(path, section, key)} must be "
+                         f"{'> 0' if positive else 'finite'}, got {value:g}")
+    return value
+
+
+def _list(path, section, key, value) -> list:
+    if not isinstance(value, list):
+        raise InputError(f"{_where(path, section, key)} must be a list, got {value!r}")
+    if not value:
+        raise InputError(f"{_where(path, section, key)} is empty: the grid has no cases")
+    if len({json.dumps(v) for v in value}) != len(value):
+        raise InputError(f"{_where(path, section, key)} gives the same value twice")
+    return value
+
+
+def _check_keys(path, section, table, allowed):
+    if not isinstance(table, dict):
+        raise InputError(f"{_where(path, section)} must be a table")
+    for key in table:
+        if key not in allowed:
+            raise InputError(f"{_where(path, section)} unknown key {key!r} "
+                             f"(allowed: {', '.join(sorted(allowed))})")
+
+
+def _base_tables(path, data) -> dict:
+    """The base cabinet and isolator tables, validated as a cabinet file."""
+    given = {k: data[k] for k in ("cabinet", "isolator") if k in data}
+    cabinet_from_dict(given, str(path))
+    paper = tomllib.loads(cabinet_to_toml(Cabinet()))
+    return {k: dict(given.get(k, paper[k])) for k in ("cabinet", "isolator")}
+
+
+def _vary(path, data, tables) -> dict:
+    table = data.get("vary", {})
+    law = tables["isolator"].get("law", "simplified")
+    allowed = set(VARY_COLUMNS) - set(_LAW_ONLY.get(law, ()))
+    _check_keys(path, "vary", table, allowed)
+    vary = {}
+    for key, values in table.items():
+        values = _list(path, "vary", key, values)
+        for i, value in enumerate(values):
+            one = {name: dict(t) for name, t in tables.items()}
+            one["cabinet" if key in _CABINET_KEYS else "isolator"][key] = value
+            cabinet_from_dict(one, f"{path}: [vary] {key}[{i}]")
+        vary[key] = tuple(int(v) if key == "isolators" else float(v) for v in values)
+    return vary
+
+
+def _synthetic(path, table) -> list[RecordSpec]:
+    _check_keys(path, "records", table, set(_SYNTHETIC_KEYS))
+    where = "records.synthetic"
+    for key, default in _SYNTHETIC_KEYS.items():
+        if default is None and key not in table:
+            raise InputError(f"{_where(path, where)} missing key {key!r}")
+    spec = {**_SYNTHETIC_KEYS, **table}
+    if spec["code"] != "ec8":
+        raise InputError(f"{_where(path, where, 'code')} must be 'ec8', got {spec['code']!r}")
+    for key in ("ag_g", "duration_s", "stationary_s", "dt_s"):
+        spec[key] = _number(path, where, key, spec[key], positive=True)
+    for key in ("rise_s", "damping"):
+        spec[key] = _number(path, where, key, spec[key])
+    seeds = _list(path, where, "seeds", spec.pop("seeds"))
+    for seed in seeds:
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise InputError(f"{_where(path, where, 'seeds')} must be whole numbers >= 0, "
+                             f"got {seed!r}")
+    from .motions.synthetic import synthesize_ec8
+    try:  # the code's own checks, cheaply (no matching passes)
+        synthesize_ec8(spec["type"], spec["ground"], spec["ag_g"] * STANDARD_GRAVITY,
+                       damping=spec["damping"], duration_s=spec["duration_s"],
+                       stationary_s=spec["stationary_s"], rise_s=spec["rise_s"],
+                       dt=spec["dt_s"], seed=seeds[0], iterations=0)
+    except InputError as exc:
+        raise InputError(f"{_where(path, where)}: {exc}") from None
+    return [RecordSpec(label=f"ec8 T{spec['type']} {spec['ground']} {spec['ag_g']:g}g "
+                             f"seed {seed}", key={**spec, "seed": seed}) for seed in seeds]
+
+
+def _records(path, data, digest) -> tuple:
+    from .motions.formats import read_record
+    if "records" not in data:
+        raise InputError(f"{path}: missing section [records]")
+    table = data["records"]
+    _check_keys(path, "records", table, {"files", "synthetic", "scales", "dt_s", "units"})
+    if "files" not in table and "synthetic" not in table:
+        raise InputError(f"{_where(path, 'records')} give files or synthetic")
+    if "scales" not in table:
+        raise InputError(f"{_where(path, 'records')} missing key 'scales'")
+    scales = tuple(_number(path, "records", "scales", s, positive=True)
+                   for s in _list(path, "records", "scales", table["scales"]))
+    dt = _number(path, "records", "dt_s", table["dt_s"], positive=True) \
+        if "dt_s" in table else None
+    units = table.get("units")
+    records = []
+    for i, name in enumerate(_list(path, "records", "files", table["files"])
+                             if "files" in table else []):
+        if not isinstance(name, str):
+            raise InputError(f"{_where(path, 'records', f'files[{i}]')} must be a path, "
+                             f"got {name!r}")
+        file = path.parent / name
+        try:
+            digest.update(hashlib.sha256(read_user_file(file, binary=True)).digest())
+            motion = read_record(file, dt=dt, units=units)
+        except InputError as exc:
+            raise InputError(f"{_where(path, 'records', f'files[{i}]')}: {exc}") from None
+        records.append(RecordSpec(label=name, key={"file": name}, path=file,
+                                  _motion=motion))
+    if "synthetic" in table:
+        records += _synthetic(path, table["synthetic"])
+    return tuple(records), scales
+
+
+def load_campaign(path: str | os.PathLike) -> Campaign:
+    """Read and validate a campaign file (see the module docstring).
+
+    Parameters
+    ----------
+    path : str or PathLike
+        The campaign file (TOML); record paths in it are relative to its folder.
+
+    Returns
+    -------
+    Campaign
+
+    Raises
+    ------
+    InputError
+        One line naming the file and key: unknown section or key, a ``[vary]`` key
+        that is no cabinet/isolator key, an empty list (empty grid), a value out of
+        range, a missing or unreadable record file.
+    """
+    path = Path(path)
+    text = read_user_file(path)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{path}: not valid TOML: {exc}") from None
+    for section, value in data.items():
+        if section not in ("campaign", "cabinet", "isolator", "vary", "records"):
+            raise InputError(f"{path}: unknown section [{section}] (allowed: campaign, "
+                             "cabinet, isolator, vary, records)")
+    head = data.get("campaign", {})
+    _check_keys(path, "campaign", head, {"name", "stroke", "free_vibration_s", "rtol"})
+    name = head.get("name", path.stem)
+    if not isinstance(name, str) or not name.strip():
+        raise InputError(f"{_where(path, 'campaign', 'name')} must be a non-empty string")
+    stroke = _number(path, "campaign", "stroke", head["stroke"], positive=True) \
+        if "stroke" in head else None
+    tail = _number(path, "campaign", "free_vibration_s", head["free_vibration_s"]) \
+        if "free_vibration_s" in head else None
+    if tail is not None and tail < 0:
+        raise InputError(f"{_where(path, 'campaign', 'free_vibration_s')} must be >= 0")
+    rtol = _number(path, "campaign", "rtol", head["rtol"], positive=True) \
+        if "rtol" in head else None
+    if rtol is not None and rtol >= 1:
+        raise InputError(f"{_where(path, 'campaign', 'rtol')} must be < 1, got {rtol:g}")
+
+    tables = _base_tables(path, data)
+    vary = _vary(path, data, tables)
+    if stroke is not None and ("stroke" in vary or "stroke" in data.get("isolator", {})):
+        raise InputError(f"{_where(path, 'campaign', 'stroke')} is also given under "
+                         "[isolator] or [vary]: give it in one place")
+    digest = hashlib.sha256(text.encode())
+    records, scales = _records(path, data, digest)
+    return Campaign(name=name, path=path, campaign_hash=digest.hexdigest(), tables=tables,
+                    vary=vary, records=records, scales=scales, stroke_m=stroke,
+                    free_vibration_s=tail, rtol=rtol)
+
+
+def parse_shard(text: str) -> tuple[int, int]:
+    """``"K/N"`` -> (K, N), 1 <= K <= N; InputError otherwise."""
+    match = re.fullmatch(r"\s*(\d+)\s*/\s*(\d+)\s*", text)
+    if not match:
+        raise InputError(f"--shard must be K/N with whole numbers (e.g. 2/8), got {text!r}")
+    k, n = int(match[1]), int(match[2])
+    _check_shard(k, n)
+    return k, n
+
+
+def _check_shard(k, n):
+    if isinstance(k, bool) or isinstance(n, bool) or int(k) != k or int(n) != n \
+            or not 1 <= k <= n:
+        raise InputError(f"shard {k}/{n}: need 1 <= K <= N (K counts from 1)")
+
+
+def shard_cases(campaign: Campaign, shard_index: int = 1, shard_count: int = 1) -> list:
+    """The cases of shard ``shard_index`` of ``shard_count`` (round-robin by index)."""
+    _check_shard(shard_index, shard_count)
+    return [c for c in campaign.cases() if c.index % shard_count == shard_index - 1]
+
+
+def run_shard(campaign: Campaign, shard_index: int = 1, shard_count: int = 1,
+              workers: int | None = None, progress: str | None = None) -> list[dict]:
+    """Run the cases of one shard; one row per case, in case order.
+
+    Parameters
+    ----------
+    campaign : Campaign
+        From :func:`load_campaign`.
+    shard_index, shard_count : int
+        Run shard K = ``shard_index`` of N = ``shard_count`` (1 <= K <= N): the cases
+        whose index i has i mod N = K - 1.
+    workers : int, optional
+        Threads over the (cabinet, record) pairs (default: all CPUs).
+    progress : str, optional
+        Label of a progress bar on stderr.
+
+    Returns
+    -------
+    list of dict
+        ``case_index``, ``case_id``, the varied values (units in the names),
+        ``record``, ``scale`` and the results of :data:`RESULT_COLUMNS`
+        (``acceleration_ratio`` is peak ground over peak cabinet acceleration).
+    """
+    from .analysis.seismic import seismic_response
+    from .parallel import map_cases
+
+    cases = shard_cases(campaign, shard_index, shard_count)
+    groups: dict[tuple, list] = {}
+    for case in cases:
+        groups.setdefault((case.variant, case.record), []).append(case)
+    needed = sorted({r for _, r in groups})
+    motions = dict(zip(needed, map_cases(lambda r: campaign.records[r].motion(), needed,
+                                         workers=workers)))
+    options = {"stroke": campaign.stroke_m, "spectra": False, "workers": 1}
+    if campaign.free_vibration_s is not None:
+        options["free_vibration"] = campaign.free_vibration_s
+    if campaign.rtol is not None:
+        options["rtol"] = campaign.rtol
+
+    def one(group):
+        members = groups[group]
+        first = members[0]
+        result = seismic_response(campaign.cabinet(first.params), motions[first.record],
+                                  [c.scale for c in members], **options)
+        rows = []
+        for case, run in zip(members, result.runs):
+            row = {"case_index": case.index, "case_id": case.case_id}
+            row |= {campaign.columns[k]: v for k, v in case.params.items()}
+            row |= {"record": campaign.records[case.record].label, "scale": case.scale}
+            values = run.to_dict()
+            row |= {k: values[k] for k in RESULT_COLUMNS}
+            rows.append(row)
+        return rows
+
+    rows = [r for chunk in map_cases(one, list(groups), workers=workers, progress=progress)
+            for r in chunk]
+    return sorted(rows, key=lambda r: r["case_index"])
+
+
+def _cell(value) -> str:
+    if isinstance(value, (bool, np.bool_)):
+        return str(int(value))
+    if isinstance(value, float):
+        return repr(value)  # round-trips exactly
+    return str(value)
+
+
+def table_text(rows: list[dict]) -> str:
+    """CSV text of ``rows`` (header from the first row; floats written exactly)."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(list(rows[0]) if rows else [])
+    for row in rows:
+        writer.writerow([_cell(v) for v in row.values()])
+    return buffer.getvalue()
+
+
+def _parse(name, text):
+    if name in _TEXT_COLUMNS:
+        return text
+    if name in _BOOL_COLUMNS:
+        return text == "1"
+    if name in _INT_COLUMNS:
+        return int(text)
+    return float(text)
+
+
+def read_table(path: str | os.PathLike) -> list[dict]:
+    """Rows of a shard or merged CSV written by this module (types restored)."""
+    path = Path(path)
+    reader = csv.DictReader(io.StringIO(read_user_file(path)))
+    try:
+        return [{k: _parse(k, v) for k, v in row.items()} for row in reader]
+    except (ValueError, TypeError) as exc:
+        raise InputError(f"{path}: line {reader.line_num}: not a campaign table ({exc})") \
+            from None
+
+
+def write_atomic(path: str | os.PathLike, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename (never half a file)."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def shard_stem(shard_index: int, shard_count: int) -> str:
+    """``shard-K-of-N``."""
+    return f"shard-{shard_index}-of-{shard_count}"
+
+
+def write_shard(out: str | os.PathLike, campaign: Campaign, shard_index: int,
+                shard_count: int, rows: list[dict], elapsed_s: float | None = None) -> Path:
+    """Write ``shard-K-of-N.csv``, then its sidecar ``.json``; returns the CSV path."""
+    from . import __version__
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = shard_stem(shard_index, shard_count)
+    (out / f"{stem}.json").unlink(missing_ok=True)  # incomplete until rewritten
+    write_atomic(out / f"{stem}.csv", table_text(rows))
+    sidecar = {"campaign": campaign.name, "campaign_hash": campaign.campaign_hash,
+               "shard": shard_index, "shards": shard_count,
+               "cases_total": len(campaign.variants) * len(campaign.records)
+               * len(campaign.scales),
+               "varied_columns": list(campaign.columns.values()),
+               "case_ids": [r["case_id"] for r in rows], "elapsed_s": elapsed_s,
+               "cabiso_version": __version__}
+    write_atomic(out / f"{stem}.json", json.dumps(sidecar, indent=1) + "\n")
+    return out / f"{stem}.csv"
+
+
+@dataclass(frozen=True)
+class CampaignTable:
+    """The merged rows of a campaign, one per case, in case order.
+
+    Attributes
+    ----------
+    name : str
+        The campaign's name.
+    campaign_hash : str
+        Its hash (see :func:`load_campaign`).
+    shards : int
+        Number of shards merged [-].
+    varied_columns : tuple of str
+        Columns of the varied cabinet/isolator values.
+    rows : tuple of dict
+        As returned by :func:`run_shard`.
+    """
+
+    name: str
+    campaign_hash: str
+    shards: int
+    varied_columns: tuple
+    rows: tuple
+
+    def column(self, name: str) -> np.ndarray:
+        """One column as an array."""
+        return np.array([r[name] for r in self.rows])
+
+    def summary(self) -> dict:
+        """Headline numbers, JSON-ready: worst displacement, stroke exceedance, ratios.
+
+        ``by_parameter`` gives, per varied column (and per scale factor and record),
+        for each value the min and max of the peak relative displacement [m] over the
+        cases with that value.
+        """
+        d = self.column("peak_relative_displacement_m")
+        ratio = self.column("acceleration_ratio").astype(float)
+
+        def case(i):
+            row = self.rows[int(i)]
+            keys = ("case_id", *self.varied_columns, "record", "scale",
+                    "peak_relative_displacement_m", "acceleration_ratio")
+            return {k: row[k] for k in keys}
+
+        by = {}
+        for name in (*self.varied_columns, "scale", "record"):
+            values = self.column(name)
+            by[name] = [{"value": v.item(),
+                         "min_peak_relative_displacement_m": float(d[values == v].min()),
+                         "max_peak_relative_displacement_m": float(d[values == v].max())}
+                        for v in dict.fromkeys(values)]
+        finite = np.isfinite(ratio)
+        return {
+            "campaign": self.name, "campaign_hash": self.campaign_hash,
+            "cases": len(self.rows), "shards": self.shards,
+            "worst_peak_displacement": case(np.argmax(d)),
+            "stroke_exceeded_cases": int(self.column("stroke_exceeded").sum()),
+            "stroke_exceeded_fraction": float(self.column("stroke_exceeded").mean()),
+            "best_acceleration_ratio": case(np.flatnonzero(finite)[np.argmax(ratio[finite])])
+            if finite.any() else None,
+            "worst_acceleration_ratio": case(np.flatnonzero(finite)[np.argmin(ratio[finite])])
+            if finite.any() else None,
+            "max_energy_balance_error": float(np.max(self.column("energy_balance_error"))),
+            "by_parameter": by,
+        }
+
+
+def merge(folder: str | os.PathLike) -> CampaignTable:
+    """Merge the shard files of ``folder`` into one table, checking they are complete.
+
+    Raises
+    ------
+    InputError
+        No shard files; shards of different campaigns (hash) or splits (N); a missing
+        or incomplete shard (CSV without its sidecar, e.g. still running or failed);
+        a case missing or present twice; a CSV that disagrees with its sidecar.
+    """
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise InputError(f"{folder}: no such folder")
+    found: dict[tuple, set] = {}
+    for item in folder.iterdir():
+        m = _SHARD_NAME.match(item.name)
+        if m:
+            found.setdefault((int(m[1]), int(m[2])), set()).add(m[3])
+    if not found:
+        raise InputError(f"{folder}: no shard files (shard-K-of-N.csv/.json)")
+    splits = sorted({n for _, n in found})
+    if len(splits) > 1:
+        raise InputError(f"{folder}: shards of different splits (N = "
+                         f"{', '.join(map(str, splits))}); keep one set")
+    n = splits[0]
+    incomplete = sorted(k for (k, _), kinds in found.items() if kinds != {"csv", "json"})
+    missing = sorted(set(range(1, n + 1)) - {k for k, _ in found} | set(incomplete))
+    if missing:
+        raise InputError(f"{folder}: missing or incomplete shards "
+                         f"{', '.join(f'{k}/{n}' for k in missing)} of {n} (run them with "
+                         f"--shard K/{n})")
+    sidecars = {}
+    for k in range(1, n + 1):
+        sidecar = folder / f"{shard_stem(k, n)}.json"
+        try:
+            sidecars[k] = json.loads(read_user_file(sidecar))
+            sidecars[k]["campaign_hash"], sidecars[k]["case_ids"]
+        except (json.JSONDecodeError, KeyError, TypeError):
+            raise InputError(f"{sidecar}: not a cabiso shard sidecar") from None
+    hashes = {}
+    for k, s in sidecars.items():
+        hashes.setdefault(s["campaign_hash"], []).append(k)
+    if len(hashes) > 1:
+        first = sidecars[1]["campaign_hash"]
+        odd = sorted(k for h, ks in hashes.items() if h != first for k in ks)
+        raise InputError(f"{folder}: shards {', '.join(f'{k}/{n}' for k in odd)} come from "
+                         f"a different campaign than shard 1/{n} (campaign hash "
+                         f"{sidecars[odd[0]]['campaign_hash'][:12]} vs {first[:12]})")
+    rows, seen = [], {}
+    for k in range(1, n + 1):
+        path = folder / f"{shard_stem(k, n)}.csv"
+        shard_rows = read_table(path)
+        if [r.get("case_id") for r in shard_rows] != sidecars[k]["case_ids"]:
+            raise InputError(f"{path}: its rows disagree with {path.with_suffix('.json').name}")
+        for r in shard_rows:
+            if r["case_index"] in seen:
+                raise InputError(f"{folder}: case {r['case_id']} is in shards "
+                                 f"{seen[r['case_index']]}/{n} and {k}/{n}")
+            seen[r["case_index"]] = k
+        rows += shard_rows
+    total = sidecars[1]["cases_total"]
+    absent = sorted(set(range(total)) - set(seen))
+    if absent:
+        raise InputError(f"{folder}: {len(absent)} of {total} cases missing "
+                         f"(first: index {absent[0]})")
+    rows.sort(key=lambda r: r["case_index"])
+    return CampaignTable(name=sidecars[1]["campaign"], campaign_hash=sidecars[1]["campaign_hash"],
+                         shards=n, varied_columns=tuple(sidecars[1]["varied_columns"]),
+                         rows=tuple(rows))

@@ -1,0 +1,169 @@
+"""``cabiso campaign plan|run|merge``: a grid of seismic runs, split into shards.
+
+``plan FILE`` shows the grid of a campaign file (:mod:`cabiso.campaign`), its number of
+cases, an estimate of the work and a suggested number of shards. ``run FILE --shard K/N
+--out DIR`` runs shard K of N (default 1/1: everything) and writes
+``DIR/shard-K-of-N.csv`` and its sidecar ``.json``; shards are independent processes
+that may run on different machines writing into one shared folder (see
+:mod:`cabiso.campaign` for a SLURM job array and GNU parallel). ``merge DIR`` checks
+that the folder holds every case of one campaign exactly once and prints the summary
+(worst peak displacement, fraction of cases over the stroke, best and worst
+acceleration ratio, peak displacement range per varied parameter); ``--out FILE.csv``
+writes the merged table.
+
+Each shard writes only its own two files (atomically), never the whole folder, so
+shards running at the same time cannot disturb one another.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from . import common
+
+
+def _shard(text: str):
+    """argparse type: ``K/N`` -> (K, N)."""
+    import argparse
+
+    from ..campaign import parse_shard
+    from ..errors import InputError
+    try:
+        return parse_shard(text)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--shard ")) from None
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "campaign", help="many cabinets x records x scale factors, in shards",
+        description="A campaign file describes a grid of seismic runs (cabinet/isolator "
+                    "variants x records x scale factors). Plan it, run it whole or as "
+                    "shards on many machines, and merge the shards into one table.")
+    actions = p.add_subparsers(dest="action", metavar="ACTION", required=True)
+
+    plan = actions.add_parser("plan", help="the grid, the number of cases, a shard count")
+    plan.add_argument("file", metavar="FILE", help="campaign file (TOML)")
+    plan.add_argument("--json", action="store_true",
+                      help="print one JSON object on stdout (messages go to stderr)")
+    plan.set_defaults(func=run_plan)
+
+    run = actions.add_parser("run", help="run one shard (default: all cases)")
+    run.add_argument("file", metavar="FILE", help="campaign file (TOML)")
+    run.add_argument("--shard", type=_shard, default=(1, 1), metavar="K/N",
+                     help="run shard K of N, 1 <= K <= N (default 1/1); case i goes to "
+                          "shard i mod N + 1")
+    run.add_argument("--workers", type=common.positive_int, metavar="N",
+                     help="threads (default: all CPUs)")
+    run.add_argument("--out", metavar="DIR", required=True,
+                     help="folder shared by the shards: writes shard-K-of-N.csv and .json")
+    run.add_argument("--json", action="store_true",
+                     help="print one JSON object on stdout (messages go to stderr)")
+    run.set_defaults(func=run_shard)
+
+    merge = actions.add_parser("merge", help="merge the shards of a folder, with a summary")
+    merge.add_argument("folder", metavar="DIR", help="folder of shard-K-of-N files")
+    merge.add_argument("--out", metavar="FILE.csv", help="write the merged table there")
+    merge.add_argument("--json", action="store_true",
+                       help="print one JSON object on stdout (messages go to stderr)")
+    merge.set_defaults(func=run_merge)
+
+
+def run_plan(args) -> int:
+    from ..campaign import load_campaign
+
+    plan = load_campaign(args.file).plan()
+    lines = [f"campaign {plan['campaign']!r} ({args.file}, hash {plan['campaign_hash'][:12]})",
+             f"{plan['cases']} cases = {plan['variants']} cabinet variants x "
+             f"{plan['records']} records x {plan['runs_per_record']} scale factors"]
+    for name, values in plan["vary"].items():
+        lines.append(f"  {name}: {', '.join(f'{v:g}' for v in values)}")
+    lines.append(f"  records: {', '.join(plan['record_labels'])}")
+    lines.append(f"  scales: {', '.join(f'{v:g}' for v in plan['scales'])}")
+    lines.append(f"work: {plan['samples']:.3g} samples, about {plan['estimated_core_s']:.3g} "
+                 f"core-seconds; suggested shards: {plan['suggested_shards']} "
+                 f"(cabiso campaign run {args.file} --shard K/{plan['suggested_shards']} "
+                 "--out DIR)")
+    common.emit(args, plan, "\n".join(lines))
+    return 0
+
+
+def run_shard(args) -> int:
+    from ..campaign import load_campaign, run_shard, shard_cases, write_shard
+
+    k, n = args.shard
+    common.check_out_dir(args.out)
+    campaign = load_campaign(args.file)
+    cases = shard_cases(campaign, k, n)
+    pairs = len({(c.variant, c.record) for c in cases})
+    common.message(f"campaign {campaign.name!r}: shard {k}/{n}, {len(cases)} of "
+                   f"{len(campaign.cases())} cases ({pairs} cabinet-record runs)")
+    start = time.perf_counter()
+    rows = run_shard(campaign, k, n, workers=args.workers, progress=f"shard {k}/{n}")
+    elapsed = time.perf_counter() - start
+    path = write_shard(args.out, campaign, k, n, rows, elapsed_s=elapsed)
+    common.message(f"shard {k}/{n}: {len(rows)} cases in {elapsed:.2f} s")
+    data = {"campaign": campaign.name, "campaign_hash": campaign.campaign_hash,
+            "shard": k, "shards": n, "cases": len(rows), "elapsed_s": elapsed,
+            "csv": str(path), "sidecar": str(path.with_suffix(".json"))}
+    common.emit(args, data, f"wrote {path} and {path.with_suffix('.json').name} "
+                            f"({len(rows)} cases, {elapsed:.2f} s)")
+    return 0
+
+
+def _check_file_out(out: str) -> Path:
+    from ..errors import InputError
+    path = Path(out)
+    if path.is_dir():
+        raise InputError(f"--out {path}: is a folder, give a file name")
+    if not path.parent.is_dir():
+        raise InputError(f"--out {path}: folder {path.parent} does not exist")
+    return path
+
+
+def run_merge(args) -> int:
+    from ..campaign import merge, table_text, write_atomic
+
+    out = _check_file_out(args.out) if args.out else None
+    table = merge(args.folder)
+    summary = table.summary()
+    if out is not None:
+        write_atomic(out, table_text(list(table.rows)))
+        summary["out"] = str(out)
+    common.emit(args, summary, _human(summary))
+    return 0
+
+
+def _case(c) -> str:
+    params = ", ".join(f"{k} {c[k]:g}" for k in c
+                       if k not in ("case_id", "record", "scale", "acceleration_ratio",
+                                    "peak_relative_displacement_m"))
+    return f"{c['case_id']} ({params + ', ' if params else ''}{c['record']}, SF {c['scale']:g})"
+
+
+def _human(s) -> str:
+    w = s["worst_peak_displacement"]
+    lines = [f"campaign {s['campaign']!r}: {s['cases']} cases from {s['shards']} shards, "
+             "complete",
+             f"worst peak displacement {1e3 * w['peak_relative_displacement_m']:.2f} mm: "
+             f"{_case(w)}",
+             f"stroke exceeded in {s['stroke_exceeded_cases']} of {s['cases']} cases "
+             f"({100 * s['stroke_exceeded_fraction']:.1f} %)"]
+    for tag in ("best", "worst"):
+        c = s[f"{tag}_acceleration_ratio"]
+        if c is not None:
+            lines.append(f"{tag} acceleration ratio (peak ground / peak cabinet) "
+                         f"{c['acceleration_ratio']:.3f}: {_case(c)}")
+    lines.append(f"largest energy balance error {s['max_energy_balance_error']:.1e}")
+    lines.append("peak displacement [mm], min-max, per value:")
+    for name, entries in s["by_parameter"].items():
+        cells = [f"{e['value']:g}" if not isinstance(e["value"], str) else e["value"]
+                 for e in entries]
+        lines.append(f"  {name}: " + "; ".join(
+            f"{c}: {1e3 * e['min_peak_relative_displacement_m']:.2f}-"
+            f"{1e3 * e['max_peak_relative_displacement_m']:.2f}"
+            for c, e in zip(cells, entries)))
+    if "out" in s:
+        lines.append(f"wrote {s['out']}")
+    return "\n".join(lines)
