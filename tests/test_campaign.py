@@ -1,0 +1,233 @@
+"""Campaigns: validation, shards that add up to the whole, merge checks, independent runs."""
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from cabiso.analysis.seismic import seismic_response
+from cabiso.campaign import load_campaign, merge, read_table
+from cabiso.cli import main
+from cabiso.isolators import Isolator
+from cabiso.motions.synthetic import synthesize_ec8
+from cabiso.system import STANDARD_GRAVITY, Cabinet
+
+REPO = Path(__file__).resolve().parents[1]
+#: A small grid: 2 masses x 2 k_w x one 12.5 s EC8 motion (dt 0.01 s) x 2 scale factors.
+CAMPAIGN = """\
+[campaign]
+name = "small grid"
+stroke = 0.05
+free_vibration_s = 1.0
+
+[vary]
+mass = [120.0, 220.0]
+kw = [3.0, 12.5]
+
+[records]
+synthetic = {type = 1, ground = "B", ag_g = 0.32, seeds = [7], duration_s = 12.5}
+scales = [0.5, 1.0]
+"""
+
+
+def _write(folder: Path, text: str, name="campaign.toml") -> Path:
+    path = folder / name
+    path.write_text(textwrap.dedent(text))
+    return path
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """The campaign run as 1 shard and as 3 shards (separate main calls), both merged."""
+    root = tmp_path_factory.mktemp("campaign")
+    path = _write(root, CAMPAIGN)
+    assert main(["campaign", "run", str(path), "--out", str(root / "one")]) == 0
+    for k in (1, 2, 3):
+        assert main(["campaign", "run", str(path), "--shard", f"{k}/3",
+                     "--out", str(root / "three")]) == 0
+    for name in ("one", "three"):
+        assert main(["campaign", "merge", str(root / name),
+                     "--out", str(root / f"{name}.csv")]) == 0
+    return root
+
+
+def _one_line_error(capsys, *keys):
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    assert err.startswith("cabiso campaign: error: ")
+    for key in keys:
+        assert key in err, (key, err)
+    return err
+
+
+@pytest.mark.parametrize("text, keys", [
+    (CAMPAIGN.replace("stroke = 0.05", "strok = 0.05"), ["[campaign]", "'strok'"]),
+    (CAMPAIGN + "[extra]\nx = 1\n", ["[extra]"]),
+    (CAMPAIGN.replace("kw = [", "kww = ["), ["[vary]", "'kww'"]),
+    (CAMPAIGN.replace("kw = [", "bw_a = ["), ["[vary]", "'bw_a'"]),   # classic-law key
+    (CAMPAIGN.replace("mass = [120.0, 220.0]", "mass = []"), ["[vary] mass", "empty"]),
+    (CAMPAIGN.replace("scales = [0.5, 1.0]", "scales = []"), ["[records] scales", "empty"]),
+    (CAMPAIGN.replace("mass = [120.0, 220.0]", "mass = [120.0, -1.0]"),
+     ["[vary] mass[1]", "mass must be > 0"]),
+    (CAMPAIGN.replace("kw = [3.0, 12.5]", "kw = [3.0, 3.0]"), ["[vary] kw", "twice"]),
+    (CAMPAIGN.replace("synthetic = {", "files = ['missing.AT2']\nsynthetic = {"),
+     ["[records] files[0]", "missing.AT2", "no such file"]),
+    (CAMPAIGN.replace("duration_s = 12.5", "duration_s = 8"),
+     ["[records.synthetic]", "duration_s"]),
+    (CAMPAIGN.replace("ground = \"B\", ", ""), ["[records.synthetic]", "'ground'"]),
+    (CAMPAIGN.replace("[vary]", "[isolator]\nke = 1.0\n[vary]"), ["[isolator]", "missing"]),
+    (CAMPAIGN.replace("kw = [", "stroke = [0.04, 0.06]\nkw = ["), ["stroke", "one place"]),
+    (CAMPAIGN.replace("stroke = 0.05", "stroke = 0.05 0.06"), ["not valid TOML"]),
+])
+def test_bad_campaign_file_is_one_line_exit_2(tmp_path, capsys, text, keys):
+    path = _write(tmp_path, text)
+    assert main(["campaign", "plan", str(path)]) == 2
+    _one_line_error(capsys, str(path), *keys)
+    assert main(["campaign", "run", str(path), "--out", str(tmp_path / "out")]) == 2
+    _one_line_error(capsys, str(path))
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("spec", ["0/3", "4/3", "3", "a/3", "1/0", "-1/2", "1/2/3"])
+def test_bad_shard_spec_exit_2(tmp_path, capsys, spec):
+    path = _write(tmp_path, CAMPAIGN)
+    with pytest.raises(SystemExit) as exc:
+        main(["campaign", "run", str(path), "--shard", spec, "--out", str(tmp_path / "o")])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--shard" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_plan(tmp_path, capsys):
+    path = _write(tmp_path, CAMPAIGN)
+    assert main(["campaign", "plan", str(path), "--json"]) == 0
+    plan = json.loads(capsys.readouterr().out)
+    assert plan["cases"] == 8 and plan["variants"] == 4 and plan["runs_per_record"] == 2
+    assert plan["vary"] == {"mass_kg": [120.0, 220.0], "kw_n": [3.0, 12.5]}
+    # samples: 4 variants x 2 scales x (1251 record samples + 100 tail samples)
+    assert plan["samples"] == 4 * 2 * (1251 + 100)
+    assert plan["suggested_shards"] == 1
+    ids = [c.case_id for c in load_campaign(path).cases()]
+    assert ids == [c.case_id for c in load_campaign(path).cases()]  # stable
+    assert len(set(i.split("-")[1] for i in ids)) == 8             # hashes differ
+
+
+def test_shards_add_up_to_the_single_run(runs):
+    one, three = read_table(runs / "one.csv"), read_table(runs / "three.csv")
+    assert len(one) == 8
+    assert one == three  # every number, exactly
+    for k in (1, 2, 3):  # round-robin
+        sidecar = json.loads((runs / "three" / f"shard-{k}-of-3.json").read_text())
+        assert [int(c.split("-")[0][1:]) % 3 for c in sidecar["case_ids"]] \
+            == [k - 1] * len(sidecar["case_ids"])
+    for row in one:  # internal consistency of each row
+        assert row["acceleration_ratio"] == row["pga_ms2"] / row["peak_cabinet_acceleration_ms2"]
+        assert row["stroke_exceeded"] == (row["peak_relative_displacement_m"] > 0.05)
+        assert row["energy_balance_error"] < 1e-6
+    by_scale = {(r["mass_kg"], r["kw_n"], r["scale"]): r["pga_ms2"] for r in one}
+    for (m, kw, s), pga in by_scale.items():
+        assert pga == pytest.approx(by_scale[(m, kw, 0.5)] * s / 0.5, rel=1e-14)
+
+
+def test_rows_equal_direct_seismic_runs(runs):
+    rows = read_table(runs / "one.csv")
+    motion = synthesize_ec8(1, "B", 0.32 * STANDARD_GRAVITY, duration_s=12.5, seed=7)
+    seen = 0
+    for mass in (120.0, 220.0):
+        for kw in (3.0, 12.5):
+            cabinet = Cabinet(mass=mass, isolators=4, isolator=Isolator.wrs_btu(kw=kw))
+            result = seismic_response(cabinet, motion, [0.5, 1.0], stroke=0.05,
+                                      spectra=False, free_vibration=1.0)
+            for run in result.runs:
+                row, = [r for r in rows if (r["mass_kg"], r["kw_n"], r["scale"])
+                        == (mass, kw, run.scale)]
+                direct = run.to_dict()
+                for key in ("pga_ms2", "peak_cabinet_acceleration_ms2", "acceleration_ratio",
+                            "peak_relative_displacement_m", "residual_displacement_m",
+                            "peak_isolator_force_n", "stroke_m", "stroke_exceeded",
+                            "energy_balance_error"):
+                    assert row[key] == direct[key], (row["case_id"], key)
+                seen += 1
+    assert seen == 8
+
+
+def test_merge_summary(runs, capsys):
+    assert main(["campaign", "merge", str(runs / "three"), "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    rows = read_table(runs / "one.csv")
+    d = [r["peak_relative_displacement_m"] for r in rows]
+    ratio = [r["acceleration_ratio"] for r in rows]
+    assert s["cases"] == 8 and s["shards"] == 3
+    assert s["worst_peak_displacement"]["peak_relative_displacement_m"] == max(d)
+    assert s["stroke_exceeded_fraction"] == sum(r["stroke_exceeded"] for r in rows) / 8
+    assert s["best_acceleration_ratio"]["acceleration_ratio"] == max(ratio)
+    assert s["worst_acceleration_ratio"]["acceleration_ratio"] == min(ratio)
+    heavy = [r["peak_relative_displacement_m"] for r in rows if r["mass_kg"] == 220.0]
+    entry, = [e for e in s["by_parameter"]["mass_kg"] if e["value"] == 220.0]
+    assert (entry["min_peak_relative_displacement_m"], entry["max_peak_relative_displacement_m"]) \
+        == (min(heavy), max(heavy))
+    assert set(s["by_parameter"]) == {"mass_kg", "kw_n", "scale", "record"}
+
+
+def _copy(runs, tmp_path) -> Path:
+    folder = tmp_path / "three"
+    shutil.copytree(runs / "three", folder)
+    return folder
+
+
+@pytest.mark.parametrize("remove", ["shard-2-of-3.json", "shard-2-of-3.csv"])
+def test_merge_detects_a_missing_shard(runs, tmp_path, capsys, remove):
+    folder = _copy(runs, tmp_path)
+    (folder / remove).unlink()
+    assert main(["campaign", "merge", str(folder)]) == 2
+    _one_line_error(capsys, str(folder), "2/3")
+
+
+def test_merge_detects_a_shard_of_another_campaign(runs, tmp_path, capsys):
+    folder = _copy(runs, tmp_path)
+    other = _write(tmp_path, CAMPAIGN.replace("small grid", "small grid, edited"), "other.toml")
+    assert main(["campaign", "run", str(other), "--shard", "3/3", "--out", str(folder)]) == 0
+    capsys.readouterr()
+    assert main(["campaign", "merge", str(folder), "--out", str(tmp_path / "m.csv")]) == 2
+    _one_line_error(capsys, "3/3", "different campaign")
+    assert not (tmp_path / "m.csv").exists()
+
+
+def test_merge_detects_duplicates_and_mixed_splits(runs, tmp_path, capsys):
+    folder = _copy(runs, tmp_path)
+    for ext in ("csv", "json"):  # shard 2 claims shard 1's cases
+        shutil.copy(folder / f"shard-1-of-3.{ext}", folder / f"shard-2-of-3.{ext}")
+    assert main(["campaign", "merge", str(folder)]) == 2
+    _one_line_error(capsys, "is in shards 1/3 and 2/3")
+    folder = _copy(runs, tmp_path / "b")
+    shutil.copy(runs / "one" / "shard-1-of-1.csv", folder)
+    assert main(["campaign", "merge", str(folder)]) == 2
+    _one_line_error(capsys, "different splits")
+    assert main(["campaign", "merge", str(tmp_path / "nothing")]) == 2
+    _one_line_error(capsys, "no such folder")
+
+
+def test_shards_in_two_processes_at_once(runs, tmp_path):
+    """Two OS processes, started together, write one shared folder; the merge is whole."""
+    path = _write(tmp_path, CAMPAIGN)
+    out = tmp_path / "shared"
+    code = "import sys; from cabiso.cli import main; raise SystemExit(main(sys.argv[1:]))"
+    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
+    procs = [subprocess.Popen([sys.executable, "-c", code, "campaign", "run", str(path),
+                               "--shard", f"{k}/2", "--workers", "1", "--out", str(out),
+                               "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              env=env, text=True) for k in (1, 2)]
+    results = [p.communicate(timeout=120) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], [err for _, err in results]
+    reports = [json.loads(stdout) for stdout, _ in results]
+    assert [r["cases"] for r in reports] == [4, 4]
+    table = merge(out)
+    assert list(table.rows) == read_table(runs / "one.csv")
+    assert math.isfinite(table.summary()["max_energy_balance_error"])
