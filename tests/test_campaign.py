@@ -84,6 +84,7 @@ def _one_line_error(capsys, *keys):
     (CAMPAIGN.replace("[vary]", "[isolator]\nke = 1.0\n[vary]"), ["[isolator]", "missing"]),
     (CAMPAIGN.replace("kw = [", "stroke = [0.04, 0.06]\nkw = ["), ["stroke", "one place"]),
     (CAMPAIGN.replace("stroke = 0.05", "stroke = 0.05 0.06"), ["not valid TOML"]),
+    ("name = 'x'\n" + CAMPAIGN, ["'name'", "outside any section"]),
 ])
 def test_bad_campaign_file_is_one_line_exit_2(tmp_path, capsys, text, keys):
     path = _write(tmp_path, text)
@@ -116,7 +117,7 @@ def test_plan(tmp_path, capsys):
     assert plan["suggested_shards"] == 1
     ids = [c.case_id for c in load_campaign(path).cases()]
     assert ids == [c.case_id for c in load_campaign(path).cases()]  # stable
-    assert len(set(i.split("-")[1] for i in ids)) == 8             # hashes differ
+    assert len({i.split("-")[1] for i in ids}) == 8             # hashes differ
 
 
 def test_shards_add_up_to_the_single_run(runs):

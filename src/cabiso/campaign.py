@@ -149,7 +149,7 @@ class RecordSpec:
         """Number of samples [-]."""
         if self._motion is not None:
             return self._motion.npts
-        return int(round(self.key["duration_s"] / self.key["dt_s"])) + 1
+        return round(self.key["duration_s"] / self.key["dt_s"]) + 1
 
     @property
     def time_step(self) -> float:
@@ -434,6 +434,9 @@ def load_campaign(path: str | os.PathLike) -> Campaign:
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{path}: not valid TOML: {exc}") from None
     for section, value in data.items():
+        if not isinstance(value, dict):
+            raise InputError(f"{path}: key {section!r} outside any section (put it under "
+                             "[campaign], [cabinet], [isolator], [vary] or [records])")
         if section not in ("campaign", "cabinet", "isolator", "vary", "records"):
             raise InputError(f"{path}: unknown section [{section}] (allowed: campaign, "
                              "cabinet, isolator, vary, records)")
@@ -721,9 +724,9 @@ def merge(folder: str | os.PathLike) -> CampaignTable:
     incomplete = sorted(k for (k, _), kinds in found.items() if kinds != {"csv", "json"})
     missing = sorted(set(range(1, n + 1)) - {k for k, _ in found} | set(incomplete))
     if missing:
-        raise InputError(f"{folder}: missing or incomplete shards "
-                         f"{', '.join(f'{k}/{n}' for k in missing)} of {n} (run them with "
-                         f"--shard K/{n})")
+        shards = ", ".join(f"{k}/{n}" for k in missing)
+        raise InputError(f"{folder}: missing or incomplete shards {shards} (still running, "
+                         f"or failed: run again with --shard {shards.split(', ')[0]} ...)")
     sidecars = {}
     for k in range(1, n + 1):
         sidecar = folder / f"{shard_stem(k, n)}.json"

@@ -75,8 +75,8 @@ def run_plan(args) -> int:
 
     plan = load_campaign(args.file).plan()
     lines = [f"campaign {plan['campaign']!r} ({args.file}, hash {plan['campaign_hash'][:12]})",
-             f"{plan['cases']} cases = {plan['variants']} cabinet variants x "
-             f"{plan['records']} records x {plan['runs_per_record']} scale factors"]
+             (f"{plan['cases']} cases = {plan['variants']} cabinet variants x "
+              f"{plan['records']} records x {plan['runs_per_record']} scale factors")]
     for name, values in plan["vary"].items():
         lines.append(f"  {name}: {', '.join(f'{v:g}' for v in values)}")
     lines.append(f"  records: {', '.join(plan['record_labels'])}")
@@ -144,12 +144,12 @@ def _case(c) -> str:
 
 def _human(s) -> str:
     w = s["worst_peak_displacement"]
-    lines = [f"campaign {s['campaign']!r}: {s['cases']} cases from {s['shards']} shards, "
-             "complete",
+    lines = [(f"campaign {s['campaign']!r}: {s['cases']} cases from {s['shards']} shard"
+             f"{'s' if s['shards'] != 1 else ''}, complete"),
              f"worst peak displacement {1e3 * w['peak_relative_displacement_m']:.2f} mm: "
-             f"{_case(w)}",
-             f"stroke exceeded in {s['stroke_exceeded_cases']} of {s['cases']} cases "
-             f"({100 * s['stroke_exceeded_fraction']:.1f} %)"]
+             + _case(w),
+             (f"stroke exceeded in {s['stroke_exceeded_cases']} of {s['cases']} cases "
+              f"({100 * s['stroke_exceeded_fraction']:.1f} %)")]
     for tag in ("best", "worst"):
         c = s[f"{tag}_acceleration_ratio"]
         if c is not None:

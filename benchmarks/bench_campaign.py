@@ -1,0 +1,130 @@
+"""Time a campaign as one shard and as shards in separate OS processes.
+
+The campaign: 5 masses x 4 k_w x Sturno 270 (16392 samples) x ``--scales`` scale
+factors from 0.3 to 1.5 (default 5: 100 cases). Timed, best of ``--repeat``:
+
+1. ``run_shard`` in this process, 1/1, on all CPUs (threads);
+2. ``cabiso campaign run --shard 1/1`` in one new process, all CPUs;
+3. ``--shard 1/2`` and ``2/2`` in two processes started together, one thread each,
+   then ``cabiso campaign merge``;
+4. the same with as many shards as CPUs, each process on all CPUs (oversubscribed);
+5. one process pinned to one CPU against as many shards as CPUs, each pinned to its
+   own CPU: a stand-in for one machine against that many machines.
+
+Each process start costs the import and the cached kernel load (about 0.5-1 s), which
+is included. The merged tables of 2-4 are checked to equal 1's row for row.
+
+Run: python benchmarks/bench_campaign.py [--repeat N] [--scales N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from timing import timed
+
+from cabiso.campaign import load_campaign, merge, read_table, run_shard, table_text
+from cabiso.parallel import default_workers
+
+REPO = Path(__file__).resolve().parents[1]
+RECORDS = Path(os.environ.get("CABISO_RECORDS", REPO.parent / "shared" / "records"))
+STURNO270 = RECORDS / "irpinia1980_sturno" / "RSN292_ITALY_A-STU270.AT2"
+CODE = "import sys; from cabiso.cli import main; raise SystemExit(main(sys.argv[1:]))"
+CAMPAIGN = """\
+[campaign]
+name = "bench: 100 cases"
+stroke = 0.05
+[vary]
+mass = [120.0, 165.0, 220.0, 280.0, 350.0]
+kw = [3.0, 6.25, 9.0, 12.5]
+[records]
+files = ["{record}"]
+scales = {scales}
+"""
+
+
+def _cli(*argv, **kw):
+    return subprocess.Popen([sys.executable, "-c", CODE, *argv], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, **kw)
+
+
+def _pinned(cpu):
+    """preexec_fn: run the child on CPU ``cpu`` only (a stand-in for its own machine)."""
+    return lambda: os.sched_setaffinity(0, {cpu})
+
+
+def _shards(path, out, n, workers, pin=False):
+    extra = ["--workers", str(workers)] if workers else []
+    procs = [_cli("campaign", "run", str(path), "--shard", f"{k}/{n}", "--out", str(out),
+                  *extra, preexec_fn=_pinned(k - 1) if pin else None)
+             for k in range(1, n + 1)]
+    if any(p.wait() for p in procs):
+        raise SystemExit("a shard failed")
+    return merge(out)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument("--scales", type=int, default=5,
+                        help="scale factors per cabinet (cases = 20 x this; default 5)")
+    args = parser.parse_args()
+    if not STURNO270.is_file():
+        raise SystemExit(f"{STURNO270} is absent (set CABISO_RECORDS)")
+    cpus = default_workers()
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        path = tmp / "bench.toml"
+        scales = [round(0.3 + 1.2 * i / max(1, args.scales - 1), 6)
+                  for i in range(args.scales)]
+        path.write_text(CAMPAIGN.format(record=STURNO270, scales=scales))
+        campaign = load_campaign(path)
+        run_shard(campaign, 1, 1)  # warm up: kernel loaded
+        t_api, rows = timed(lambda: run_shard(campaign, 1, 1), args.repeat)
+        reference = read_table_text(rows)
+        print(f"{len(rows)} cases, {cpus} CPUs; API run_shard 1/1 on {cpus} threads: {t_api:.2f} s")
+
+        def one_process():
+            out = tmp / f"one-{time.monotonic_ns()}"
+            if _cli("campaign", "run", str(path), "--out", str(out)).wait():
+                raise SystemExit("the single shard failed")
+            return merge(out)
+
+        results = {}
+        results["1 process pinned to 1 CPU, 1 shard"] = timed(
+            lambda: _shards(path, tmp / f"pin-{time.monotonic_ns()}", 1, 1, pin=True),
+            args.repeat)
+        results[f"{cpus} processes pinned to 1 CPU each, {cpus} shards + merge"] = timed(
+            lambda: _shards(path, tmp / f"pins-{time.monotonic_ns()}", cpus, 1, pin=True),
+            args.repeat)
+        results["1 process x 1 shard, all CPUs"] = timed(one_process, args.repeat)
+        results["2 processes x 1 thread, 2 shards + merge"] = timed(
+            lambda: _shards(path, tmp / f"two-{time.monotonic_ns()}", 2, 1), args.repeat)
+        results[f"{cpus} processes x {cpus} threads, {cpus} shards + merge"] = timed(
+            lambda: _shards(path, tmp / f"many-{time.monotonic_ns()}", cpus, None),
+            args.repeat)
+        base = results["1 process x 1 shard, all CPUs"][0]
+        for label, (seconds, table) in results.items():
+            same = list(table.rows) == reference
+            print(f"  CLI {label}: {seconds:.2f} s (x{base / seconds:.2f} vs one process), "
+                  f"table {'identical' if same else 'DIFFERS'}")
+
+
+def read_table_text(rows):
+    """Rows as they read back from a CSV (types as merge gives them)."""
+    with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
+        f.write(table_text(rows))
+    try:
+        return read_table(f.name)
+    finally:
+        os.unlink(f.name)
+
+
+if __name__ == "__main__":
+    main()
