@@ -25,6 +25,7 @@ _LAZY = {
     "sweep": "analysis.transmissibility", "seismic_response": "analysis.seismic",
     "response_spectrum": "analysis.spectra", "synthesize_ec8": "motions.synthetic",
     "run_study": "study",
+    "load_campaign": "campaign", "run_shard": "campaign", "merge": "campaign",
 }
 
 
