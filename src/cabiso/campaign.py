@@ -86,13 +86,12 @@ import math
 import os
 import re
 import tempfile
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .config import cabinet_from_dict, cabinet_to_toml
+from .config import cabinet_from_dict, cabinet_to_toml, parse_toml
 from .errors import InputError, read_user_file
 from .system import STANDARD_GRAVITY, Cabinet
 
@@ -324,7 +323,7 @@ def _base_tables(path, data) -> dict:
     """The base cabinet and isolator tables, validated as a cabinet file."""
     given = {k: data[k] for k in ("cabinet", "isolator") if k in data}
     cabinet_from_dict(given, str(path))
-    paper = tomllib.loads(cabinet_to_toml(Cabinet()))
+    paper = parse_toml(cabinet_to_toml(Cabinet()), "the paper's cabinet")
     return {k: dict(given.get(k, paper[k])) for k in ("cabinet", "isolator")}
 
 
@@ -429,10 +428,7 @@ def load_campaign(path: str | os.PathLike) -> Campaign:
     """
     path = Path(path)
     text = read_user_file(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: not valid TOML: {exc}") from None
+    data = parse_toml(text, path)
     for section, value in data.items():
         if not isinstance(value, dict):
             raise InputError(f"{path}: key {section!r} outside any section (put it under "

@@ -133,17 +133,19 @@ def cabinet_from_dict(data: dict, source: str = "config") -> Cabinet:
                          "isolator": default.isolator, "gravity": default.gravity}, **kwargs})
 
 
+def parse_toml(text: str, source) -> dict:
+    """TOML text as a dict, or InputError naming ``source`` (and TOML's line)."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{source}: not valid TOML: {exc}") from None
+
+
 def load_cabinet(path: str | Path | None) -> Cabinet:
     """Read a cabinet file; ``None`` gives the paper's cabinet (165 kg, 4 x Table I)."""
     if path is None:
         return Cabinet()
-    path = Path(path)
-    text = read_user_file(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: not valid TOML: {exc}") from None
-    return cabinet_from_dict(data, str(path))
+    return cabinet_from_dict(parse_toml(read_user_file(path), path), str(path))
 
 
 def cabinet_to_toml(cabinet: Cabinet) -> str:

@@ -8,7 +8,6 @@ from . import common
 
 
 def add_parser(subparsers):
-
     p = subparsers.add_parser(
         "spectrum", help="response spectrum (SA, PSA, SD, SV) of a record",
         description="Linear response spectrum of a ground-acceleration record, exact for "
