@@ -349,11 +349,11 @@ def simulate(cabinet: Cabinet, motion, *, rtol: float = DEFAULT_RTOL,
         raise IntegrationError(f"integration stopped early: {reason}")
     return Response(
         time=t_out, states=out_y, mode=out_s, cabinet=cabinet,
-        motion=motion, final=State(float(t_out[-1]), y.copy()),
+        motion=motion, final=State(float(t_out[-1]), np.array(y)),
         stats={"steps": int(stats[0]), "rejected": int(stats[1]), "events": int(stats[2]),
                "stick_phases": int(stats[3]), "event_iterations": int(stats[5])})
 
 
 def warm_up() -> None:
-    """Compile the kernel now (about 6 s once per installation; cached on disk after)."""
+    """Compile the kernel now (a few seconds once per installation; cached on disk after)."""
     simulate(Cabinet(), HarmonicMotion.from_displacement(0.01, 1.0, 1.0))

@@ -79,45 +79,37 @@ BS3 = 1
 METHOD_ORDER = {DP5: 5, BS3: 3}
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def ground_acceleration(t, gkind, gpar, gacc):
-    """x_g''(t) [m/s^2]: harmonic, or linear interpolation of samples (0 outside)."""
-    if gkind == HARMONIC:
-        return gpar[0] * math.sin(gpar[1] * t)
-    x = (t - gpar[0]) / gpar[1]
-    n = gacc.shape[0]
-    if x < 0.0 or x > n - 1:
-        return 0.0
-    k = int(math.floor(x))
-    if k >= n - 1:
-        return gacc[n - 1]
-    f = x - k
-    return gacc[k] + f * (gacc[k + 1] - gacc[k])
+#: Decorator of the kernel's functions. Every separately compiled function costs numba a
+#: fixed overhead (its own module, optimisation, machine code, wrappers and cache file),
+#: so the small helpers are inlined into their callers at numba's IR level (``_inline``);
+#: only functions with many call sites (and the entry point) are compiled on their own.
+_jit = njit(cache=True, nogil=True, fastmath=_FAST)
+_inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always")
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def next_extremum(t, omega):
-    """The first time after t where sin(omega t) has an extremum [s].
-
-    While stuck, the static demand is monotonic between these, which brackets the
-    release exactly.
-    """
-    k = math.floor((omega * t - 0.5 * math.pi) / math.pi) + 1.0
-    tb = (k * math.pi + 0.5 * math.pi) / omega
-    if tb <= t:
-        tb = ((k + 1.0) * math.pi + 0.5 * math.pi) / omega
-    return tb
-
-
-@njit(cache=True, nogil=True, fastmath=_FAST)
+@_jit
 def static_demand(t, d, w, p, gkind, gpar, gacc):
-    """Force the friction must resist to keep d' = 0: -m x_g'' - n F_c(d, 0, w) [N]."""
+    """Force the friction must resist to keep d' = 0: -m x_g'' - n F_c(d, 0, w) [N],
+    with x_g''(t) harmonic, or the linear interpolation of the samples (0 outside)."""
     m, n = p[0], p[1]
     fc = p[2] * d + p[3] * d * d * d + p[5] * w
-    return -m * ground_acceleration(t, gkind, gpar, gacc) - n * fc
+    if gkind == HARMONIC:
+        ag = gpar[0] * math.sin(gpar[1] * t)
+    else:
+        x = (t - gpar[0]) / gpar[1]
+        ns = gacc.shape[0]
+        if x < 0.0 or x > ns - 1:
+            ag = 0.0
+        else:
+            k = int(math.floor(x))
+            if k >= ns - 1:
+                ag = gacc[ns - 1]
+            else:
+                ag = gacc[k] + (x - k) * (gacc[k + 1] - gacc[k])
+    return -m * ag - n * fc
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
+@_inline
 def local_ground(t, gkind, gpar, gacc):
     """The smooth piece of the ground input that starts at t: (g0, g1, t_break).
 
@@ -140,22 +132,20 @@ def local_ground(t, gkind, gpar, gacc):
     return gacc[k] - slope * (t0 + k * dt), slope, t0 + (k + 1) * dt
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def local_acceleration(t, gkind, g0, g1):
-    """x_g''(t) [m/s^2] on the current smooth piece (see :func:`local_ground`)."""
-    if gkind == HARMONIC:
-        return g0 * math.sin(g1 * t)
-    return g0 + g1 * t
+@_jit
+def rhs(t, d, v, w, s, p, gkind, g0, g1):
+    """Time derivative of the state in sliding mode s = sgn(d') in {-1, +1}.
 
-
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def rhs(t, y, s, p, gkind, g0, g1):
-    """Time derivative of the state tuple y in sliding mode s = sgn(d') in {-1, +1}."""
+    It does not depend on the energy integrals, so only d, d', w are passed. The ground
+    acceleration is that of the current smooth piece (see :func:`local_ground`).
+    """
     m, n = p[0], p[1]
     ke, knl, sv, kw, frn = p[2], p[3], p[4], p[5], p[6]
     A, beta, gamma, nexp = p[7], p[8], p[9], p[10]
-    d, v, w = y[0], y[1], y[2]
-    ag = local_acceleration(t, gkind, g0, g1)
+    if gkind == HARMONIC:
+        ag = g0 * math.sin(g1 * t)
+    else:
+        ag = g0 + g1 * t
     fc = ke * d + knl * d * d * d + sv * v + kw * w
     aw = abs(w)
     if nexp == 1.0:
@@ -167,83 +157,65 @@ def rhs(t, y, s, p, gkind, g0, g1):
             -m * ag * v, n * sv * v * v, n * frn * s * v, n * kw * w * v)
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def comb(y, h, c, k):
-    """y + h sum_j c[j] k[j] for state tuples (c: coefficients, k: slopes)."""
-    s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
-    for j in range(len(c)):
-        kj = k[j]
-        cj = c[j]
-        s0 += cj * kj[0]
-        s1 += cj * kj[1]
-        s2 += cj * kj[2]
-        s3 += cj * kj[3]
-        s4 += cj * kj[4]
-        s5 += cj * kj[5]
-        s6 += cj * kj[6]
-    return (y[0] + h * s0, y[1] + h * s1, y[2] + h * s2, y[3] + h * s3, y[4] + h * s4,
-            y[5] + h * s5, y[6] + h * s6)
+@_jit
+def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1):
+    """One step of size h from (t, y) with k1 = f(t, y) of the chosen pair.
 
-
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def comb_motion(y, h, c, k):
-    """As :func:`comb` for d, d', w only; the energies of y pass through unchanged.
-
-    The right-hand side does not depend on the energy integrals, so the stage states
-    and the error estimate need only the mechanical components.
+    Returns (the solution at t + h, f there (FSAL), the embedded error estimate of
+    d, d', w). The stage combinations y + h sum_j a_j k_j are written out; the stages
+    need only d, d', w, and the energies are combined once, for the solution.
     """
-    s0 = s1 = s2 = 0.0
-    for j in range(len(c)):
-        kj = k[j]
-        cj = c[j]
-        s0 += cj * kj[0]
-        s1 += cj * kj[1]
-        s2 += cj * kj[2]
-    return (y[0] + h * s0, y[1] + h * s1, y[2] + h * s2, y[3], y[4], y[5], y[6])
-
-
-ZERO = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-
-
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def dp5_step(t, y, k1, h, s, p, gkind, g0, g1):
-    """One Dormand-Prince step of size h from (t, y) with k1 = f(t, y).
-
-    Returns (the 5th-order solution, f at it (FSAL), the embedded error estimate).
-    """
-    k2 = rhs(t + C2 * h, comb_motion(y, h, (A21,), (k1,)), s, p, gkind, g0, g1)
-    k3 = rhs(t + C3 * h, comb_motion(y, h, (A31, A32), (k1, k2)), s, p, gkind, g0, g1)
-    k4 = rhs(t + C4 * h, comb_motion(y, h, (A41, A42, A43), (k1, k2, k3)), s, p, gkind, g0, g1)
-    k5 = rhs(t + C5 * h, comb_motion(y, h, (A51, A52, A53, A54), (k1, k2, k3, k4)), s, p, gkind,
-             g0, g1)
-    k6 = rhs(t + h, comb_motion(y, h, (A61, A62, A63, A64, A65), (k1, k2, k3, k4, k5)), s, p,
-             gkind, g0, g1)
-    ynew = comb(y, h, (B1, B3, B4, B5, B6), (k1, k3, k4, k5, k6))
-    k7 = rhs(t + h, ynew, s, p, gkind, g0, g1)
-    err = comb_motion(ZERO, h, (E1, E3, E4, E5, E6, E7), (k1, k3, k4, k5, k6, k7))
+    d, v, w = y[0], y[1], y[2]
+    if method == BS3:
+        k2 = rhs(t + 0.5 * h, d + h * (0.5 * k1[0]), v + h * (0.5 * k1[1]),
+                 w + h * (0.5 * k1[2]), s, p, gkind, g0, g1)
+        k3 = rhs(t + 0.75 * h, d + h * (0.75 * k2[0]), v + h * (0.75 * k2[1]),
+                 w + h * (0.75 * k2[2]), s, p, gkind, g0, g1)
+        ynew = (y[0] + h * (BS_B1 * k1[0] + BS_B2 * k2[0] + BS_B3 * k3[0]),
+                y[1] + h * (BS_B1 * k1[1] + BS_B2 * k2[1] + BS_B3 * k3[1]),
+                y[2] + h * (BS_B1 * k1[2] + BS_B2 * k2[2] + BS_B3 * k3[2]),
+                y[3] + h * (BS_B1 * k1[3] + BS_B2 * k2[3] + BS_B3 * k3[3]),
+                y[4] + h * (BS_B1 * k1[4] + BS_B2 * k2[4] + BS_B3 * k3[4]),
+                y[5] + h * (BS_B1 * k1[5] + BS_B2 * k2[5] + BS_B3 * k3[5]),
+                y[6] + h * (BS_B1 * k1[6] + BS_B2 * k2[6] + BS_B3 * k3[6]))
+        k4 = rhs(t + h, ynew[0], ynew[1], ynew[2], s, p, gkind, g0, g1)
+        err = (h * (BS_E1 * k1[0] + BS_E2 * k2[0] + BS_E3 * k3[0] + BS_E4 * k4[0]),
+               h * (BS_E1 * k1[1] + BS_E2 * k2[1] + BS_E3 * k3[1] + BS_E4 * k4[1]),
+               h * (BS_E1 * k1[2] + BS_E2 * k2[2] + BS_E3 * k3[2] + BS_E4 * k4[2]))
+        return ynew, k4, err
+    # Dormand-Prince 5(4)
+    k2 = rhs(t + C2 * h, d + h * (A21 * k1[0]), v + h * (A21 * k1[1]),
+             w + h * (A21 * k1[2]), s, p, gkind, g0, g1)
+    k3 = rhs(t + C3 * h, d + h * (A31 * k1[0] + A32 * k2[0]),
+             v + h * (A31 * k1[1] + A32 * k2[1]),
+             w + h * (A31 * k1[2] + A32 * k2[2]), s, p, gkind, g0, g1)
+    k4 = rhs(t + C4 * h, d + h * (A41 * k1[0] + A42 * k2[0] + A43 * k3[0]),
+             v + h * (A41 * k1[1] + A42 * k2[1] + A43 * k3[1]),
+             w + h * (A41 * k1[2] + A42 * k2[2] + A43 * k3[2]), s, p, gkind, g0, g1)
+    k5 = rhs(t + C5 * h, d + h * (A51 * k1[0] + A52 * k2[0] + A53 * k3[0] + A54 * k4[0]),
+             v + h * (A51 * k1[1] + A52 * k2[1] + A53 * k3[1] + A54 * k4[1]),
+             w + h * (A51 * k1[2] + A52 * k2[2] + A53 * k3[2] + A54 * k4[2]),
+             s, p, gkind, g0, g1)
+    k6 = rhs(t + h,
+             d + h * (A61 * k1[0] + A62 * k2[0] + A63 * k3[0] + A64 * k4[0] + A65 * k5[0]),
+             v + h * (A61 * k1[1] + A62 * k2[1] + A63 * k3[1] + A64 * k4[1] + A65 * k5[1]),
+             w + h * (A61 * k1[2] + A62 * k2[2] + A63 * k3[2] + A64 * k4[2] + A65 * k5[2]),
+             s, p, gkind, g0, g1)
+    ynew = (y[0] + h * (B1 * k1[0] + B3 * k3[0] + B4 * k4[0] + B5 * k5[0] + B6 * k6[0]),
+            y[1] + h * (B1 * k1[1] + B3 * k3[1] + B4 * k4[1] + B5 * k5[1] + B6 * k6[1]),
+            y[2] + h * (B1 * k1[2] + B3 * k3[2] + B4 * k4[2] + B5 * k5[2] + B6 * k6[2]),
+            y[3] + h * (B1 * k1[3] + B3 * k3[3] + B4 * k4[3] + B5 * k5[3] + B6 * k6[3]),
+            y[4] + h * (B1 * k1[4] + B3 * k3[4] + B4 * k4[4] + B5 * k5[4] + B6 * k6[4]),
+            y[5] + h * (B1 * k1[5] + B3 * k3[5] + B4 * k4[5] + B5 * k5[5] + B6 * k6[5]),
+            y[6] + h * (B1 * k1[6] + B3 * k3[6] + B4 * k4[6] + B5 * k5[6] + B6 * k6[6]))
+    k7 = rhs(t + h, ynew[0], ynew[1], ynew[2], s, p, gkind, g0, g1)
+    err = (h * (E1 * k1[0] + E3 * k3[0] + E4 * k4[0] + E5 * k5[0] + E6 * k6[0] + E7 * k7[0]),
+           h * (E1 * k1[1] + E3 * k3[1] + E4 * k4[1] + E5 * k5[1] + E6 * k6[1] + E7 * k7[1]),
+           h * (E1 * k1[2] + E3 * k3[2] + E4 * k4[2] + E5 * k5[2] + E6 * k6[2] + E7 * k7[2]))
     return ynew, k7, err
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def bs3_step(t, y, k1, h, s, p, gkind, g0, g1):
-    """One Bogacki-Shampine step (order 3, embedded order 2); returns as dp5_step."""
-    k2 = rhs(t + 0.5 * h, comb_motion(y, h, (0.5,), (k1,)), s, p, gkind, g0, g1)
-    k3 = rhs(t + 0.75 * h, comb_motion(y, h, (0.75,), (k2,)), s, p, gkind, g0, g1)
-    ynew = comb(y, h, (BS_B1, BS_B2, BS_B3), (k1, k2, k3))
-    k4 = rhs(t + h, ynew, s, p, gkind, g0, g1)
-    err = comb_motion(ZERO, h, (BS_E1, BS_E2, BS_E3, BS_E4), (k1, k2, k3, k4))
-    return ynew, k4, err
-
-
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1):
-    """One step of the chosen pair: (y(t+h), f(t+h, y(t+h)), error estimate)."""
-    if method == BS3:
-        return bs3_step(t, y, k1, h, s, p, gkind, g0, g1)
-    return dp5_step(t, y, k1, h, s, p, gkind, g0, g1)
-
-
-@njit(cache=True, nogil=True, fastmath=_FAST)
+@_inline
 def store(out, row, y):
     """Write the state tuple y into out[row] (unrolled: tuples index fastest so)."""
     out[row, 0] = y[0]
@@ -255,13 +227,7 @@ def store(out, row, y):
     out[row, 6] = y[6]
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def at_rest(y):
-    """The state tuple with d' set to exactly 0."""
-    return (y[0], 0.0, y[2], y[3], y[4], y[5], y[6])
-
-
-@njit(cache=True, nogil=True, fastmath=_FAST)
+@_inline
 def hermite_min(v0, a0, v1, a1, h):
     """Smallest value on [0, h] of the cubic Hermite interpolant of v (ends v0, v1,
     slopes a0, a1): the ends and the interior zeros of its derivative."""
@@ -273,22 +239,23 @@ def hermite_min(v0, a0, v1, a1, h):
     # q'(th) = c1 + 2 c2 th + 3 c3 th^2 = 0
     qa, qb, qc = 3.0 * c3, 2.0 * c2, c1
     if qa == 0.0:
-        roots = (-qc / qb if qb != 0.0 else -1.0, -1.0)
+        r1 = -qc / qb if qb != 0.0 else -1.0
+        r2 = -1.0
     else:
         disc = qb * qb - 4.0 * qa * qc
         if disc < 0.0:
             return best
         sq = math.sqrt(disc)
-        roots = ((-qb - sq) / (2.0 * qa), (-qb + sq) / (2.0 * qa))
-    for th in roots:
-        if 0.0 < th < 1.0:
-            val = v0 + th * (c1 + th * (c2 + th * c3))
-            if val < best:
-                best = val
+        r1 = (-qb - sq) / (2.0 * qa)
+        r2 = (-qb + sq) / (2.0 * qa)
+    if 0.0 < r1 < 1.0:
+        best = min(best, v0 + r1 * (c1 + r1 * (c2 + r1 * c3)))
+    if 0.0 < r2 < 1.0:
+        best = min(best, v0 + r2 * (c1 + r2 * (c2 + r2 * c3)))
     return best
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
+@_inline
 def hermite_root(v0, a0, v1, a1, h):
     """Root in (0, h) of the cubic Hermite interpolant of v with v0 > 0 > v1.
 
@@ -297,10 +264,12 @@ def hermite_root(v0, a0, v1, a1, h):
     tau = h * v0 / (v0 - v1)
     for _ in range(4):
         th = tau / h
-        q = (2 * th**3 - 3 * th**2 + 1) * v0 + (th**3 - 2 * th**2 + th) * h * a0 \
-            + (-2 * th**3 + 3 * th**2) * v1 + (th**3 - th**2) * h * a1
-        dq = ((6 * th**2 - 6 * th) * v0 + (3 * th**2 - 4 * th + 1) * h * a0
-              + (-6 * th**2 + 6 * th) * v1 + (3 * th**2 - 2 * th) * h * a1) / h
+        th2 = th * th
+        th3 = th2 * th
+        q = (2.0 * th3 - 3.0 * th2 + 1.0) * v0 + (th3 - 2.0 * th2 + th) * h * a0 \
+            + (-2.0 * th3 + 3.0 * th2) * v1 + (th3 - th2) * h * a1
+        dq = ((6.0 * th2 - 6.0 * th) * v0 + (3.0 * th2 - 4.0 * th + 1.0) * h * a0
+              + (-6.0 * th2 + 6.0 * th) * v1 + (3.0 * th2 - 2.0 * th) * h * a1) / h
         if dq == 0.0:
             break
         new = tau - q / dq
@@ -310,20 +279,13 @@ def hermite_root(v0, a0, v1, a1, h):
     return tau
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
-def error_norm2(y, ynew, err, rtol, atol):
-    """Mean square of err / (atol + rtol max(|y|, |ynew|)) over d, d', w (energies
-    excluded): the squared RMS error norm, which saves a square root per step."""
-    acc = 0.0
-    for i in range(3):
-        sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
-        acc += (err[i] / sc) ** 2
-    return acc / 3.0
-
-
-@njit(cache=True, nogil=True, fastmath=_FAST)
+@_jit
 def slip_direction(t, y, p, gkind, gpar, gacc, s_old, tiny):
-    """Mode after d' = 0 at time t: -1/+1 to slide that way, 0 to stick."""
+    """Mode after d' = 0 at time t: -1/+1 to slide that way, 0 to stick.
+
+    ``s_old`` is the mode before, as a float (an integer literal argument would be a
+    type of its own, and a compilation of its own).
+    """
     n = p[1]
     cap = n * p[6]
     f = static_demand(t, y[0], y[2], p, gkind, gpar, gacc)
@@ -337,10 +299,10 @@ def slip_direction(t, y, p, gkind, gpar, gacc, s_old, tiny):
         return 1
     if f2 < 0:
         return -1
-    return -s_old if s_old != 0 else 1
+    return -1 if s_old > 0.0 else 1
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
+@_inline
 def release_time(ta, tb, y, p, gkind, gpar, gacc):
     """First time in (ta, tb] where the static demand exceeds the friction capacity.
 
@@ -360,7 +322,7 @@ def release_time(ta, tb, y, p, gkind, gpar, gacc):
     return hi
 
 
-@njit(cache=True, nogil=True, fastmath=_FAST)
+@_jit
 def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax, max_steps,
               out_y, out_s, stats):
     """Integrate from (t0, y0) and store the state at every time of ``t_out``.
@@ -393,12 +355,11 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
 
     Returns
     -------
-    y : float64[NSTATE]
-        Final state.
+    y : tuple of NSTATE floats
+        Final state (a tuple: no array allocation to compile).
     h : float
         Last step size [s], to continue with.
     """
-    ns = NSTATE
     # step factor 0.9 err^(-1/(q+1)), written on the squared norm
     expo = -1.0 / 6.0 if method == BS3 else -0.1
     grow_limit = 0.9 ** (-1.0 / expo)  # below it the step factor is >= 1
@@ -412,12 +373,12 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
     elif y[1] < 0.0:
         s = -1
     else:
-        s = slip_direction(t, y, p, gkind, gpar, gacc, 0, tiny)
+        s = slip_direction(t, y, p, gkind, gpar, gacc, 0.0, tiny)
     if s == 0:
         stats[3] += 1
     h = h0 if h0 > 0.0 else min(hmax, 1e-3)
     g0, g1, tb = local_ground(t, gkind, gpar, gacc)
-    k1 = rhs(t, y, s, p, gkind, g0, g1)
+    k1 = rhs(t, y[0], y[1], y[2], s, p, gkind, g0, g1)
     nout = t_out.shape[0]
     iout = 0
     # outputs at t0 itself
@@ -432,7 +393,12 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
         t_target = t_out[iout]
         g0, g1, tb = local_ground(t, gkind, gpar, gacc)
         if s == 0 and gkind == HARMONIC:
-            tb = next_extremum(t, gpar[1])
+            # while stuck, the demand is monotonic between extrema of sin(omega t)
+            omega = gpar[1]
+            kx = math.floor((omega * t - 0.5 * math.pi) / math.pi) + 1.0
+            tb = (kx * math.pi + 0.5 * math.pi) / omega
+            if tb <= t:
+                tb = ((kx + 1.0) * math.pi + 0.5 * math.pi) / omega
         t_end = t_target if tb >= t_target else tb
         if s == 0:
             # ---- stuck: d' = 0 exactly, state frozen; look for the release ----
@@ -440,11 +406,11 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
             fa = static_demand(t_end, y[0], y[2], p, gkind, gpar, gacc)
             if abs(fa) > cap:
                 t = release_time(t, t_end, y, p, gkind, gpar, gacc)
-                y = at_rest(y)
-                s = slip_direction(t, y, p, gkind, gpar, gacc, 0, 0.0)
+                y = (y[0], 0.0, y[2], y[3], y[4], y[5], y[6])
+                s = slip_direction(t, y, p, gkind, gpar, gacc, 0.0, 0.0)
                 if s == 0:  # exactly at capacity: step past it
                     s = 1 if fa > 0 else -1
-                k1 = rhs(t, y, s, p, gkind, g0, g1)
+                k1 = rhs(t, y[0], y[1], y[2], s, p, gkind, g0, g1)
             else:
                 t = t_end
             stats[0] += 1
@@ -458,71 +424,101 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
                 # already on the target (round-off): snap
                 t = t_end
             else:
-                ynew, k7, err = rk_step(method, t, y, k1, hh, s, p, gkind, g0, g1)
-                errn = error_norm2(y, ynew, err, rtol, atol)  # squared norm
-                if errn > 1.0:
+                # The trial step of size hh and, if d' = 0 inside it, the steps of the
+                # event iteration share one Runge-Kutta call (compiled once).
+                # outcome: 0 accept, 1 reject (error), 2 dip (halve), 3 event at tau
+                tau = hh
+                locating = False
+                outcome = 0
+                ynew, k7, errn = y, k1, 0.0
+                v0 = v1 = a0 = a1 = 0.0
+                lo = flo = hi = fhi = vscale = 0.0
+                side = 0
+                nit = 0
+                while True:
+                    ystep, kstep, err = rk_step(method, t, y, k1, tau, s, p, gkind, g0, g1)
+                    if not locating:
+                        ynew, k7 = ystep, kstep
+                        # squared RMS error norm of d, d', w (energies excluded)
+                        sc0 = atol + rtol * max(abs(y[0]), abs(ynew[0]))
+                        sc1 = atol + rtol * max(abs(y[1]), abs(ynew[1]))
+                        sc2 = atol + rtol * max(abs(y[2]), abs(ynew[2]))
+                        errn = ((err[0] / sc0) ** 2 + (err[1] / sc1) ** 2
+                                + (err[2] / sc2) ** 2) / 3.0
+                        if errn > 1.0:
+                            outcome = 1
+                            break
+                        # a dip of s*d' below zero inside the step? cubic Hermite check
+                        v0, v1, a0, a1 = s * y[1], s * ynew[1], s * k1[1], s * k7[1]
+                        dip = v1 > 0.0 and a0 < 0.0 and a1 > 0.0 and \
+                            hermite_min(v0, a0, v1, a1, hh) < 0.0
+                        if dip or (v0 <= 0.0 and v1 < 0.0):
+                            outcome = 2
+                            break
+                        if v1 > 0.0:
+                            break
+                        # ---- d' = 0 inside (t, t+hh]: Illinois on real RK steps ----
+                        outcome = 3
+                        if v1 == 0.0:
+                            break
+                        lo, flo = 0.0, v0
+                        hi, fhi = hh, v1
+                        vscale = 1e-14 * max(v0, -v1)
+                        tau = hermite_root(v0, a0, v1, a1, hh)
+                        locating = True
+                        continue
+                    stats[5] += 1
+                    ynew = ystep
+                    fv = s * ystep[1]
+                    if abs(fv) <= vscale:
+                        break
+                    if fv > 0.0:
+                        lo, flo = tau, fv
+                        if side == 1:
+                            fhi *= 0.5
+                        side = 1
+                    else:
+                        hi, fhi = tau, fv
+                        if side == -1:
+                            flo *= 0.5
+                        side = -1
+                    if hi - lo <= 4e-16 * max(1.0, abs(t) + hh):
+                        break
+                    tau = lo + (hi - lo) * flo / (flo - fhi)
+                    if tau <= lo or tau >= hi:
+                        tau = 0.5 * (lo + hi)
+                    nit += 1
+                    if nit >= 60:
+                        break
+                if outcome == 1:
                     stats[1] += 1
                     h = hh * max(0.2, 0.9 * errn ** expo)
                     if h < 1e-14 * max(1.0, abs(t)):
                         stats[4] = STEP_TOO_SMALL
                         break
                     continue
-                # a dip of s*d' below zero inside the step? cubic Hermite check
-                v0, v1, a0, a1 = s * y[1], s * ynew[1], s * k1[1], s * k7[1]
-                dip = v1 > 0.0 and a0 < 0.0 and a1 > 0.0 and \
-                    hermite_min(v0, a0, v1, a1, hh) < 0.0
-                if dip or (v0 <= 0.0 and v1 < 0.0):
+                if outcome == 2:
                     # a dip, or leaving d' = 0 the wrong way: shorter steps resolve it
                     if hh < 1e-12 * max(1.0, abs(t)):
-                        s = slip_direction(t, y, p, gkind, gpar, gacc, s, tiny)
+                        s = slip_direction(t, y, p, gkind, gpar, gacc, float(s), tiny)
                         if s == 0:
                             stats[3] += 1
                         else:
-                            k1 = rhs(t, y, s, p, gkind, g0, g1)
+                            k1 = rhs(t, y[0], y[1], y[2], s, p, gkind, g0, g1)
                         continue
                     h = 0.5 * hh
                     stats[1] += 1
                     continue
-                if v1 <= 0.0:
-                    # ---- d' = 0 inside (t, t+hh]: Illinois on real RK steps ----
-                    tau = hh
-                    yev = ynew
-                    lo, flo = 0.0, v0
-                    hi, fhi = hh, v1
-                    side = 0
-                    vscale = 1e-14 * max(v0, -v1)
-                    if v1 < 0.0:
-                        tau = hermite_root(v0, a0, v1, a1, hh)
-                    for _ in range(60 if v1 < 0.0 else 0):
-                        stats[5] += 1
-                        yev, _k, _e = rk_step(method, t, y, k1, tau, s, p, gkind, g0, g1)
-                        fv = s * yev[1]
-                        if abs(fv) <= vscale:
-                            break
-                        if fv > 0.0:
-                            lo, flo = tau, fv
-                            if side == 1:
-                                fhi *= 0.5
-                            side = 1
-                        else:
-                            hi, fhi = tau, fv
-                            if side == -1:
-                                flo *= 0.5
-                            side = -1
-                        if hi - lo <= 4e-16 * max(1.0, abs(t) + hh):
-                            break
-                        tau = lo + (hi - lo) * flo / (flo - fhi)
-                        if tau <= lo or tau >= hi:
-                            tau = 0.5 * (lo + hi)
+                if outcome == 3:
                     t = t + tau
-                    y = at_rest(yev)
+                    y = (ynew[0], 0.0, ynew[2], ynew[3], ynew[4], ynew[5], ynew[6])
                     stats[0] += 1
                     stats[2] += 1
-                    s = slip_direction(t, y, p, gkind, gpar, gacc, s, tiny)
+                    s = slip_direction(t, y, p, gkind, gpar, gacc, float(s), tiny)
                     if s == 0:
                         stats[3] += 1
                     else:
-                        k1 = rhs(t, y, s, p, gkind, g0, g1)
+                        k1 = rhs(t, y[0], y[1], y[2], s, p, gkind, g0, g1)
                     h = max(hh, 1e-6)
                     continue
                 t = t_end if lands else t + hh
@@ -538,6 +534,4 @@ def integrate(y0, t0, t_out, gkind, gpar, gacc, p, method, rtol, atol, h0, hmax,
             store(out_y, iout, y)
             out_s[iout] = s
             iout += 1
-    yfinal = np.empty((1, ns))
-    store(yfinal, 0, y)
-    return yfinal[0], h
+    return y, h
