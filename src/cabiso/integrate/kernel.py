@@ -42,7 +42,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 #: LLVM fast-math flags that keep inf and NaN semantics (the kernel uses inf).
