@@ -130,15 +130,22 @@ def _coefficients(omega, damping, h):
     return np.stack([a11, a12, a21, a22, b11, b12, b21, b22], axis=-1)
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _substep(u, v, pa, pb, c):
+    """One exact step of the oscillator over a linear piece of the load, pa -> pb
+    (Nigam & Jennings 1969); c = (a11, a12, a21, a22, b11, b12, b21, b22)."""
+    return (c[0] * u + c[1] * v + c[4] * pa + c[5] * pb,
+            c[2] * u + c[3] * v + c[6] * pa + c[7] * pb)
+
+
 @njit(cache=True, nogil=True)
 def _peaks(p, coef, nsub, two_z_w, w2, out):
     """Peak |u|, |u'|, |2 z w u' + w^2 u| for each oscillator row of ``coef``."""
     nper = coef.shape[0]
     npts = p.size
     for j in range(nper):
-        a11, a12, a21, a22, b11, b12, b21, b22 = (
-            coef[j, 0], coef[j, 1], coef[j, 2], coef[j, 3],
-            coef[j, 4], coef[j, 5], coef[j, 6], coef[j, 7])
+        c = (coef[j, 0], coef[j, 1], coef[j, 2], coef[j, 3],
+             coef[j, 4], coef[j, 5], coef[j, 6], coef[j, 7])
         m = nsub[j]
         cz = two_z_w[j]
         ck = w2[j]
@@ -152,10 +159,7 @@ def _peaks(p, coef, nsub, two_z_w, w2, out):
             dp = (p[i + 1] - p0) / m
             for s in range(m):
                 pa = p0 + dp * s
-                pb = pa + dp
-                un = a11 * u + a12 * v + b11 * pa + b12 * pb
-                v = a21 * u + a22 * v + b21 * pa + b22 * pb
-                u = un
+                u, v = _substep(u, v, pa, pa + dp, c)
                 au = abs(u)
                 if au > umax:
                     umax = au
@@ -173,8 +177,7 @@ def _peaks(p, coef, nsub, two_z_w, w2, out):
 @njit(cache=True, nogil=True)
 def _history(p, coef, nsub, u_out, v_out):
     """Relative displacement and velocity at every sample, one oscillator."""
-    a11, a12, a21, a22, b11, b12, b21, b22 = (
-        coef[0], coef[1], coef[2], coef[3], coef[4], coef[5], coef[6], coef[7])
+    c = (coef[0], coef[1], coef[2], coef[3], coef[4], coef[5], coef[6], coef[7])
     u = 0.0
     v = 0.0
     u_out[0] = 0.0
@@ -184,10 +187,7 @@ def _history(p, coef, nsub, u_out, v_out):
         dp = (p[i + 1] - p0) / nsub
         for s in range(nsub):
             pa = p0 + dp * s
-            pb = pa + dp
-            un = a11 * u + a12 * v + b11 * pa + b12 * pb
-            v = a21 * u + a22 * v + b21 * pa + b22 * pb
-            u = un
+            u, v = _substep(u, v, pa, pa + dp, c)
         u_out[i + 1] = u
         v_out[i + 1] = v
 
