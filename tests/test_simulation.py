@@ -7,7 +7,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from cabiso import Cabinet, GroundMotion, HarmonicMotion, Isolator
-from cabiso.simulation import State, simulate
+from cabiso.integrate.kernel import METHOD_ORDER
+from cabiso.simulation import METHODS, State, simulate
 
 G = 9.80665
 
@@ -168,8 +169,10 @@ def convergence_slope(cab, hs, method="dp5"):
     return np.polyfit(np.log(hs), np.log(errors), 1)[0]
 
 
-@pytest.mark.parametrize("method, order", [("dp5", 5), ("bs3", 3)])
-def test_fixed_step_order_on_the_linear_cabinet(method, order):
+@pytest.mark.parametrize("method", ["dp5", "bs3"])
+def test_fixed_step_order_on_the_linear_cabinet(method):
+    """The measured slope matches the order each method declares (5 and 3)."""
+    order = METHOD_ORDER[METHODS[method]]
     slope = convergence_slope(linear_cabinet(), [1 / 32, 1 / 64, 1 / 128, 1 / 256], method)
     assert order - 0.2 < slope < order + 0.3
 

@@ -24,8 +24,8 @@ from .system import Cabinet
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-10
 
-#: Integration methods by name: the kernel's code and the order of the solution.
-METHODS = {"dp5": (kernel.DP5, 5), "bs3": (kernel.BS3, 3)}
+#: Integration methods by name -> the kernel's code (orders: kernel.METHOD_ORDER).
+METHODS = {"dp5": kernel.DP5, "bs3": kernel.BS3}
 
 #: With method="auto", tolerances at or above this use the cheaper 3rd-order pair.
 AUTO_BS3_RTOL = 1e-5
@@ -36,7 +36,7 @@ def choose_method(method: str, rtol: float) -> int:
     if method == "auto":
         method = "bs3" if rtol >= AUTO_BS3_RTOL else "dp5"
     try:
-        return METHODS[method][0]
+        return METHODS[method]
     except KeyError:
         raise ValueError(f"unknown method {method!r}; use 'auto', 'dp5' or 'bs3'") from None
 
