@@ -9,7 +9,7 @@ import pytest
 from cabiso.analysis.spectra import response_spectrum
 from cabiso.errors import InputError
 from cabiso.motions.ec8 import EC8Spectrum
-from cabiso.motions.synthetic import (_final_velocity_displacement, check_ec8_compatibility,
+from cabiso.motions.synthetic import (check_ec8_compatibility,
                                       envelope, stationary_duration, synthesize_ec8)
 
 G = 9.80665
@@ -58,7 +58,8 @@ def test_record_properties(ec8_set):
         assert m.duration == pytest.approx(20.0)
         assert stationary_duration(m) == 10.0
         assert m.pga >= AG * 1.2 * (1 - 1e-12)
-        v_end, d_end = _final_velocity_displacement(m.acceleration, m.time_step)
+        v, x = m.integrated()
+        v_end, d_end = v[-1], x[-1]
         assert abs(v_end) < 1e-9 and abs(d_end) < 1e-9  # baseline corrected (m/s, m)
         # the envelope: quiet start, flat 2-12 s, 5 % at the end
         rms = lambda a, b: np.sqrt(np.mean(m.acceleration[int(a / 0.01):int(b / 0.01)] ** 2))

@@ -9,6 +9,18 @@ import numpy as np
 from ..system import STANDARD_GRAVITY
 
 
+def integrate_piecewise_linear(acc, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Velocity [m/s] and displacement [m] at the samples of ``acc`` [m/s^2], from rest.
+
+    Exact for acceleration linear between samples:
+    v_{k+1} = v_k + dt (a_k + a_{k+1})/2, x_{k+1} = x_k + dt v_k + dt^2 (2 a_k + a_{k+1})/6.
+    """
+    acc = np.asarray(acc, dtype=float)
+    v = np.concatenate(([0.0], np.cumsum(0.5 * dt * (acc[:-1] + acc[1:]))))
+    x = np.concatenate(([0.0], np.cumsum(dt * v[:-1] + dt**2 * (2 * acc[:-1] + acc[1:]) / 6)))
+    return v, x
+
+
 @dataclass(frozen=True)
 class GroundMotion:
     """A horizontal ground acceleration, piecewise linear between its samples.
@@ -81,15 +93,9 @@ class GroundMotion:
         return self.pga / STANDARD_GRAVITY
 
     def integrated(self) -> tuple[np.ndarray, np.ndarray]:
-        """Ground velocity [m/s] and displacement [m] at the samples, from rest.
-
-        Exact for the piecewise-linear acceleration: v_{k+1} = v_k + dt (a_k + a_{k+1})/2,
-        x_{k+1} = x_k + dt v_k + dt^2 (2 a_k + a_{k+1})/6.
-        """
-        a, dt = self.acceleration, self.time_step
-        v = np.concatenate(([0.0], np.cumsum(0.5 * dt * (a[:-1] + a[1:]))))
-        x = np.concatenate(([0.0], np.cumsum(dt * v[:-1] + dt**2 * (2 * a[:-1] + a[1:]) / 6)))
-        return v, x
+        """Ground velocity [m/s] and displacement [m] at the samples, from rest (exact,
+        :func:`integrate_piecewise_linear`)."""
+        return integrate_piecewise_linear(self.acceleration, self.time_step)
 
     def velocity_displacement_at(self, t) -> tuple[np.ndarray, np.ndarray]:
         """Exact ground velocity [m/s] and displacement [m] at arbitrary times t [s].

@@ -49,7 +49,7 @@ from ..analysis.spectra import response_spectrum
 from ..errors import InputError
 from ..system import STANDARD_GRAVITY
 from .ec8 import EC8Spectrum
-from .ground_motion import GroundMotion
+from .ground_motion import GroundMotion, integrate_piecewise_linear
 from .processing import significant_duration
 
 #: Default period band checked against the 90 % rule [s] (see the module text).
@@ -137,13 +137,12 @@ def vanmarcke_psd(omega, target_sa_ms2, damping: float, stationary_s: float,
 
 
 def _final_velocity_displacement(acc, dt):
-    """Ground velocity and displacement at the end, exact for piecewise-linear ``acc``."""
-    v = np.concatenate([[0.0], np.cumsum(0.5 * dt * (acc[:-1] + acc[1:]))])
-    d_end = np.sum(dt * v[:-1] + dt**2 * (2.0 * acc[:-1] + acc[1:]) / 6.0)
-    return v[-1], d_end
+    """Ground velocity [m/s] and displacement [m] at the end of ``acc``, from rest."""
+    v, x = integrate_piecewise_linear(acc, dt)
+    return v[-1], x[-1]
 
 
-def baseline_correct(acc, dt: float, shape) -> np.ndarray:
+def correct_to_rest(acc, dt: float, shape) -> np.ndarray:
     """``acc`` minus shape(t)(alpha + beta t/T) with zero final velocity and displacement.
 
     Parameters
@@ -246,7 +245,7 @@ def synthesize_ec8(spectrum_type: int, ground: str, ag_ms2: float, *,
 
     def realise(a):
         x = env * np.fft.irfft(0.5 * nfft * a * phase, nfft)[:npts]
-        return baseline_correct(x, dt, env)
+        return correct_to_rest(x, dt, env)
 
     # correction passes; the pass with the smallest worst mismatch is kept (the peaks
     # respond to neighbouring bins, so the iteration settles into a few-% wobble)
