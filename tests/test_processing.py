@@ -215,16 +215,27 @@ def test_significant_duration_of_real_records(records_dir):
 def test_integration_exact_for_piecewise_linear():
     dt, c = 0.02, 1.7
     t = np.arange(0, 3 + dt / 2, dt)
-    velocity, displacement = P.integrate_motion(GroundMotion(c * t, dt))
+    motion = GroundMotion(c * t, dt)
+    velocity, displacement = motion.integrated()
     np.testing.assert_allclose(velocity, c * t**2 / 2, rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(displacement, c * t**3 / 6, rtol=1e-12, atol=1e-14)
+    # between samples too, and beyond the end at the final velocity
+    tq = np.array([0.013, 1.2345, 2.9999, 3.5])
+    v_at, x_at = motion.velocity_displacement_at(tq)
+    inside = tq <= t[-1]
+    np.testing.assert_allclose(v_at[inside], c * tq[inside] ** 2 / 2, rtol=1e-12)
+    np.testing.assert_allclose(x_at[inside], c * tq[inside] ** 3 / 6, rtol=1e-12)
+    t_end = t[-1]
+    assert v_at[-1] == pytest.approx(c * t_end**2 / 2, rel=1e-12)
+    assert x_at[-1] == pytest.approx(c * t_end**3 / 6 + c * t_end**2 / 2 * (3.5 - t_end),
+                                     rel=1e-12)
 
 
 def test_integration_of_a_sine():
     amplitude, f_hz, dt = 2.0, 1.0, 1e-3
     motion = _sine(amplitude, f_hz, 5, dt)
     w, t = 2 * np.pi * f_hz, motion.time
-    velocity, displacement = P.integrate_motion(motion)
+    velocity, displacement = motion.integrated()
     # exact for the piecewise-linear interpolant, so the error against the smooth sine is
     # the trapezoid rule's leading term -dt^2/12 [a'(t) - a'(0)], and its integral
     v_error = -dt**2 / 12 * amplitude * w * (1 - np.cos(w * t))

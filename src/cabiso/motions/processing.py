@@ -2,9 +2,9 @@
 
 Each function returns a new motion and appends one readable step to its ``history``
 (through :meth:`GroundMotion.processed`), so a result says how it was made. The
-measures (:func:`arias_intensity`, :func:`significant_duration`,
-:func:`integrate_motion`) treat the acceleration as piecewise linear between samples,
-the same assumption the integrators make.
+measures (:func:`arias_intensity`, :func:`significant_duration`) treat the acceleration
+as piecewise linear between samples, the same assumption the integrators make
+(velocity and displacement: :meth:`GroundMotion.integrated`).
 
 References
 ----------
@@ -292,12 +292,3 @@ def trim_significant(motion: GroundMotion, start: float = 0.05,
         f"({motion.time[first]:g}-{motion.time[last]:g} s)",
         acceleration=motion.acceleration[first:last + 1],
         start_time=float(motion.time[first]))
-
-
-def integrate_motion(motion: GroundMotion) -> tuple[np.ndarray, np.ndarray]:
-    """Ground velocity [m/s] and displacement [m] at the samples, starting from rest.
-
-    Exact for the piecewise-linear acceleration: v_{k+1} = v_k + dt (a_k + a_{k+1})/2
-    (trapezoid) and x_{k+1} = x_k + dt v_k + dt^2 (2 a_k + a_{k+1})/6.
-    """
-    return motion.integrated()
