@@ -124,31 +124,10 @@ class RigRecord:
     source: str = "<memory>"
 
 
-def _header_value(source, lineno, key, text):
-    kind = HEADER_KEYS.get(key)
-    if kind is None:
-        return text
-    if kind is bool:
-        if text.lower() in ("true", "yes", "1"):
-            return True
-        if text.lower() in ("false", "no", "0"):
-            return False
-        raise InputError(f"{source}:{lineno}: header {key} must be true or false, got {text!r}")
-    try:
-        value = kind(text)
-    except ValueError:
-        raise InputError(f"{source}:{lineno}: header {key} must be a "
-                         f"{'whole ' if kind is int else ''}number, got {text!r}") from None
-    if not math.isfinite(value) or value < 0:
-        raise InputError(f"{source}:{lineno}: header {key} must be finite and >= 0, got {text}")
-    return value
-
-
 def read_rig_csv(path: str | Path) -> RigRecord:
     """Read a rig file (format in the module docstring); bad input is InputError."""
     table = read_commented_csv(path, COLUMNS)
-    header = {key: _header_value(table.path, lineno, key, text)
-              for key, (lineno, text) in table.header.items()}
+    header = table.header_values(HEADER_KEYS)
     for key in _REQUIRED_KEYS:
         if key not in header:
             raise InputError(f"{table.path}: header key {key!r} missing (a '# {key} = ...' line)")

@@ -26,6 +26,34 @@ class CommentedTable:
     columns: dict
     lines: np.ndarray
 
+    def header_values(self, kinds: dict, *, positive: bool = False) -> dict:
+        """The header with the keys of ``kinds`` converted (float, int or bool).
+
+        Numbers must be finite and >= 0 (> 0 with ``positive``); other keys stay text.
+        InputError names the file, line and key.
+        """
+        out = {}
+        for key, (lineno, text) in self.header.items():
+            kind = kinds.get(key)
+            where = f"{self.path}:{lineno}: header {key}"
+            if kind is None:
+                out[key] = text
+            elif kind is bool:
+                if text.lower() not in ("true", "yes", "1", "false", "no", "0"):
+                    raise InputError(f"{where} must be true or false, got {text!r}")
+                out[key] = text.lower() in ("true", "yes", "1")
+            else:
+                try:
+                    value = kind(text)
+                except ValueError:
+                    raise InputError(f"{where} must be a {'whole ' if kind is int else ''}"
+                                     f"number, got {text!r}") from None
+                if not math.isfinite(value) or value < 0 or (positive and value == 0):
+                    raise InputError(f"{where} must be finite and {'>' if positive else '>='} "
+                                     f"0, got {text}")
+                out[key] = value
+        return out
+
 
 def read_commented_csv(path, required, *, min_rows: int = 1,
                        time_column: str = "t_s") -> CommentedTable:

@@ -99,24 +99,11 @@ class ShakeTableRecord:
                             source=self.source, format="shaketable-csv")
 
 
-def _header_value(path, lineno, key, text):
-    if key not in NUMERIC_KEYS:
-        return text
-    try:
-        value = float(text)
-    except ValueError:
-        raise InputError(f"{path}:{lineno}: header {key} must be a number, got {text!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise InputError(f"{path}:{lineno}: header {key} must be finite and > 0, got {text}")
-    return value
-
-
 def read_shaketable_csv(path: str | Path) -> ShakeTableRecord:
     """Read a shake-table file (format in the module docstring); bad input is InputError."""
     table = read_commented_csv(path, COLUMNS, min_rows=3)
     path, linenos = table.path, table.lines
-    header = {key: _header_value(path, lineno, key, text)
-              for key, (lineno, text) in table.header.items()}
+    header = table.header_values(dict.fromkeys(NUMERIC_KEYS, float), positive=True)
     cols = {c: table.columns[c] for c in COLUMNS}
     try:
         check_uniform(cols["t_s"])
