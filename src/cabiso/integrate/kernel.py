@@ -119,11 +119,16 @@ E1, E3, E4, E5, E6, E7 = (71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 2
 BS_B1, BS_B2, BS_B3 = 2 / 9, 1 / 3, 4 / 9
 BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 
-#: Decorator of the kernel's functions. Every separately compiled function costs numba a
-#: fixed overhead (its own module, optimisation, machine code, wrappers and cache file),
-#: so the small helpers are inlined into their callers at numba's IR level (``_inline``);
-#: only functions with many call sites (and the entry point) are compiled on their own.
+#: Decorators of the kernel's functions: ``_jit`` for the entry point, ``_helper`` for a
+#: function compiled once on its own and called from compiled code only (no Python
+#: wrapper), ``_inline`` for a few-line helper copied into its callers at numba's IR level.
+#: Inlining at the IR level makes numba type and lower the helper's body again at every
+#: call site, which costs more compile time than the call costs at run time: the ground
+#: piece (local_ground) inlined at its three sites was 0.7 s of a 5.3 s cold compile,
+#: every IR-inlined helper of integrate 0.8 s, for 3 % of a run. Calls LLVM finds cheap
+#: it still inlines in the linked module.
 _jit = njit(cache=True, nogil=True, fastmath=_FAST)
+_helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True)
 _inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always")
 #: The isolator law of the models, compiled into the right-hand side.
 _slope = _inline(bouc_wen_slope)
@@ -144,7 +149,7 @@ def sample_interval(t, t0, dt, count):
     return k
 
 
-@_inline
+@_helper
 def local_ground(t, gkind, gpar, gacc):
     """The smooth piece of the ground input that starts at t: (g0, g1, t_origin, t_break).
 
@@ -176,7 +181,7 @@ def ground_acceleration(tau, gkind, g0, g1):
     return g0 + g1 * tau
 
 
-@_jit
+@_helper
 def static_demand(t, d, w, p, gkind, gpar, gacc):
     """Force the friction must resist to keep d' = 0: -m x_g'' - n F_c(d, 0, w) [N].
 
@@ -189,7 +194,7 @@ def static_demand(t, d, w, p, gkind, gpar, gacc):
     return -m * ground_acceleration(t - ts, gkind, g0, g1) - count * fc
 
 
-@_jit
+@_helper
 def rhs(t, d, v, w, s, p, gkind, g0, g1):
     """Time derivative of the state in sliding mode s = sgn(d') in {-1, +1}.
 
@@ -207,7 +212,7 @@ def rhs(t, d, v, w, s, p, gkind, g0, g1):
             -m * ag * v, count * sv * v * v, count * frn * s * v, count * kw * w * v)
 
 
-@_jit
+@_helper
 def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1):
     """One step of size h from (t, y) with k1 = f(t, y) of the chosen pair (t counted
     from the origin of the ground piece, see :func:`rhs`).
@@ -279,7 +284,7 @@ def store(out, row, y):
     out[row, E_HYSTERETIC] = y[E_HYSTERETIC]
 
 
-@_inline
+@_helper
 def hermite_min(v0, a0, v1, a1, h):
     """Smallest value on [0, h] of the cubic Hermite interpolant of v (ends v0, v1,
     slopes a0, a1): the ends and the interior zeros of its derivative."""
@@ -307,7 +312,7 @@ def hermite_min(v0, a0, v1, a1, h):
     return best
 
 
-@_inline
+@_helper
 def illinois_bracket(cut, fv, lo, flo, hi, fhi, side):
     """The bracket of a root after a trial at ``cut`` of value ``fv`` (positive on the
     ``lo`` side), by the Illinois method: the end that stays twice in a row has its
@@ -321,7 +326,7 @@ def illinois_bracket(cut, fv, lo, flo, hi, fhi, side):
     return lo, flo, cut, fv, -1
 
 
-@_inline
+@_helper
 def illinois_cut(lo, flo, hi, fhi):
     """The next trial of the bracket [lo, hi]: its secant point, or its midpoint where
     rounding puts the secant point outside."""
@@ -331,7 +336,7 @@ def illinois_cut(lo, flo, hi, fhi):
     return cut
 
 
-@_inline
+@_helper
 def hermite_root(v0, a0, v1, a1, h):
     """Root in (0, h) of the cubic Hermite interpolant of v with v0 > 0 > v1.
 
@@ -355,7 +360,7 @@ def hermite_root(v0, a0, v1, a1, h):
     return tau
 
 
-@_jit
+@_helper
 def slip_direction(t, y, p, gkind, gpar, gacc, s_old, tiny):
     """Mode after d' = 0 at time t: -1/+1 to slide that way, 0 to stick.
 
@@ -377,7 +382,7 @@ def slip_direction(t, y, p, gkind, gpar, gacc, s_old, tiny):
     return -1 if s_old > 0.0 else 1
 
 
-@_inline
+@_helper
 def release_time(ta, tb, y, p, gkind, gpar, gacc):
     """First time in (ta, tb] where the static demand exceeds the friction capacity.
 
@@ -480,15 +485,17 @@ def integrate(carry, t_out, gkind, gpar, gacc, p, method, rtol, atol, hmax, max_
             break
         stats[TRIALS] += 1
         t_target = t_out[iout]
-        g0, g1, ts, tb = local_ground(t, gkind, gpar, gacc)
+        if t >= tb:  # the next piece of the ground input (t only moves forward)
+            g0, g1, ts, tb = local_ground(t, gkind, gpar, gacc)
+        t_stop = tb
         if s == 0 and gkind == HARMONIC:
             # while stuck, the demand is monotonic between extrema of sin(omega t)
             omega = gpar[G_OMEGA]
             kx = math.floor((omega * t - 0.5 * math.pi) / math.pi) + 1.0
-            tb = (kx * math.pi + 0.5 * math.pi) / omega
-            if tb <= t:
-                tb = ((kx + 1.0) * math.pi + 0.5 * math.pi) / omega
-        t_end = t_target if tb >= t_target else tb
+            t_stop = (kx * math.pi + 0.5 * math.pi) / omega
+            if t_stop <= t:
+                t_stop = ((kx + 1.0) * math.pi + 0.5 * math.pi) / omega
+        t_end = t_target if t_stop >= t_target else t_stop
         if s == 0:
             # ---- stuck: d' = 0 exactly, state frozen; look for the release ----
             cap = p[P_COUNT] * p[P_FRICTION]
