@@ -128,7 +128,7 @@ BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 #: every IR-inlined helper of integrate 0.8 s, for 3 % of a run. Calls LLVM finds cheap
 #: it still inlines in the linked module.
 _jit = njit(cache=True, nogil=True, fastmath=_FAST)
-_helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True)
+_helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True, _nrt=False)
 _inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always")
 #: The isolator law of the models, compiled into the right-hand side.
 _slope = _inline(bouc_wen_slope)
