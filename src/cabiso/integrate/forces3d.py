@@ -140,7 +140,7 @@ def ground3(tau, gkind, piece):
             piece[L_Z0] + piece[L_Z1] * tau)
 
 
-@_inline
+@_jit
 def isolator_force(i, y, iso, p, vx, vy, branch):
     """Isolator i's restoring force (F_x, F_y) [N] in cabinet axes (the force on the body
     is its opposite), its dz/dt in local axes, and its viscous and hysteretic power [W],
