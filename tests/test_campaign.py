@@ -132,6 +132,20 @@ def test_plan(tmp_path, capsys):
     assert len({i.split("-")[1] for i in ids}) == 8             # hashes differ
 
 
+def test_plan_and_run_of_one_case_say_one_case(tmp_path, capsys):
+    one = CAMPAIGN.replace("mass = [120.0, 220.0]", "mass = [120.0]") \
+        .replace("kw = [3.0, 12.5]", "kw = [3.0]").replace("scales = [0.5, 1.0]", "scales = [1.0]")
+    path = _write(tmp_path, one)
+    assert main(["campaign", "plan", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "1 case = 1 cabinet variant x 1 record x 1 scale factor\n" in out
+    assert main(["campaign", "run", str(path), "--out", str(tmp_path / "o")]) == 0
+    captured = capsys.readouterr()
+    assert "1 of 1 case (1 cabinet-record run)" in captured.err
+    assert "shard 1/1: 1 case in" in captured.err
+    assert "(1 case," in captured.out and "cases" not in captured.out + captured.err
+
+
 def test_shards_add_up_to_the_single_run(runs):
     one, three = read_table(runs / "one.csv"), read_table(runs / "three.csv")
     assert len(one) == 8

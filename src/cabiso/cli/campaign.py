@@ -172,10 +172,12 @@ def run_plan(args) -> int:
 
     plan = load_campaign(args.file).plan()
     scale_to = plan.get("scale_to")
-    levels = f"targets of {scale_to['column']}" if scale_to else "scale factors"
+    levels = (common.counted(plan["runs_per_record"], "target") + f" of {scale_to['column']}"
+              if scale_to else common.counted(plan["runs_per_record"], "scale factor"))
     lines = [f"campaign {plan['campaign']!r} ({args.file}, hash {plan['campaign_hash'][:12]})",
-             (f"{plan['cases']} cases = {plan['variants']} cabinet variants x "
-              f"{plan['records']} records x {plan['runs_per_record']} {levels}")]
+             (f"{common.counted(plan['cases'], 'case')} = "
+              f"{common.counted(plan['variants'], 'cabinet variant')} x "
+              f"{common.counted(plan['records'], 'record')} x {levels}")]
     for name, values in plan["vary"].items():
         lines.append(f"  {name}: {', '.join(f'{v:g}' for v in values)}")
     lines.append(f"  records: {', '.join(plan['record_labels'])}")
@@ -249,12 +251,13 @@ def _run_shard(args, campaign, client, warm) -> int:
     cases = journal.cases
     pairs = len({(c.variant, c.record) for c in cases})
     common.message(f"campaign {campaign.name!r}: shard {k}/{n}, {len(cases)} of "
-                   f"{len(campaign.cases())} cases ({pairs} cabinet-record runs)")
+                   f"{common.counted(len(campaign.cases()), 'case')} "
+                   f"({common.counted(pairs, 'cabinet-record run')})")
     if journal.discarded:
         common.message(f"{journal.path}: from another campaign (or an edited one): "
                        "replaced, all cases run")
     if journal.resumed:
-        common.message(f"resuming: {journal.resumed} cases already in {journal.path}, "
+        common.message(f"resuming: {common.counted(journal.resumed, 'case')} already in {journal.path}, "
                        f"{len(journal.remaining)} to run")
     label = f"shard {k}/{n}"
     start = time.perf_counter()
@@ -273,7 +276,7 @@ def _run_shard(args, campaign, client, warm) -> int:
         import signal
         signum = exc.args[0] if exc.args and isinstance(exc.args[0], int) else signal.SIGINT
         print(f"{args.prog}: interrupted ({signal.Signals(signum).name}); {kept} of "
-              f"{len(cases)} cases kept in {journal.path}: the same command resumes",
+              f"{common.counted(len(cases), 'case')} kept in {journal.path}: the same command resumes",
               file=sys.stderr)
         return 128 + signum
     except Exception as exc:
@@ -282,7 +285,7 @@ def _run_shard(args, campaign, client, warm) -> int:
             journal.discard()
             raise
         kept = journal.abandon()
-        print(f"{args.prog}: error: {exc}; {kept} of {len(cases)} cases kept"
+        print(f"{args.prog}: error: {exc}; {kept} of {common.counted(len(cases), 'case')} kept"
               + (f" in {journal.path}: the same command resumes" if kept else ""),
               file=sys.stderr)
         return 1
@@ -293,7 +296,7 @@ def _run_shard(args, campaign, client, warm) -> int:
     with common.force_advice():
         path = journal.finish(elapsed_s=elapsed, force=args.force)
     ran = len(cases) - journal.resumed
-    common.message(f"shard {k}/{n}: {ran} cases in {elapsed:.2f} s"
+    common.message(f"shard {k}/{n}: {common.counted(ran, 'case')} in {elapsed:.2f} s"
                    + (f" ({journal.resumed} resumed)" if journal.resumed else ""))
     data = {"campaign": campaign.name, "campaign_hash": campaign.campaign_hash,
             "shard": k, "shards": n, "cases": len(cases), "elapsed_s": elapsed,
@@ -303,7 +306,7 @@ def _run_shard(args, campaign, client, warm) -> int:
     if dask_run is not None:
         data["dask"] = dask_run.to_dict()
     common.emit(args, data, f"wrote {path} and {path.with_suffix('.json').name} "
-                            f"({len(cases)} cases, {elapsed:.2f} s)")
+                            f"({common.counted(len(cases), 'case')}, {elapsed:.2f} s)")
     return 0
 
 
@@ -315,7 +318,7 @@ def run_on_dask(client, campaign, journal, label, warm):
         common.message(f"dask: {info.workers} workers ({info.threads} threads) at "
                        f"{client.scheduler.address}; per-task overhead "
                        f"{1e3 * info.overhead_s:.2f} ms, {info.batches} tasks of up to "
-                       f"{info.batch_size} cases")
+                       f"{common.counted(info.batch_size, 'case')}")
 
     return run(client, campaign, journal.remaining, on_rows=journal.append,
                progress=label, on_start=started, warm=warm)
@@ -361,11 +364,11 @@ def _case(c) -> str:
 
 def _human(s) -> str:
     w = s["worst_peak_displacement"]
-    lines = [(f"campaign {s['campaign']!r}: {s['cases']} cases from {s['shards']} shard"
-             f"{'s' if s['shards'] != 1 else ''}, complete"),
+    lines = [(f"campaign {s['campaign']!r}: {common.counted(s['cases'], 'case')} from "
+              f"{common.counted(s['shards'], 'shard')}, complete"),
              f"worst peak displacement {1e3 * w['peak_relative_displacement_m']:.2f} mm: "
              + _case(w),
-             (f"stroke exceeded in {s['stroke_exceeded_cases']} of {s['cases']} cases "
+             (f"stroke exceeded in {s['stroke_exceeded_cases']} of {common.counted(s['cases'], 'case')} "
               f"({100 * s['stroke_exceeded_fraction']:.1f} %)")]
     for tag in ("best", "worst"):
         c = s[f"{tag}_acceleration_ratio"]

@@ -109,6 +109,12 @@ def emit(args, data: dict, human: str) -> None:
         sys.stdout.write(human.rstrip("\n") + "\n")
 
 
+def counted(count: int, noun: str) -> str:
+    """``count`` and ``noun``, the noun plural (an added s) unless the count is one:
+    "1 case", "3 cases", "0 records"."""
+    return f"{count} {noun}" + ("" if count == 1 else "s")
+
+
 def message(text: str) -> None:
     """A progress or status line on stderr."""
     print(text, file=sys.stderr, flush=True)
