@@ -10,6 +10,8 @@ continuation). The result is a :class:`~cabiso.integrate.response.Response`.
 
 from __future__ import annotations
 
+from contextlib import nullcontext
+
 import numpy as np
 
 from ..errors import IntegrationError
@@ -117,6 +119,7 @@ def simulate(cabinet: Cabinet, motion: Motion, *, rtol: float = DEFAULT_RTOL,
         cancelled (a long run checks every :data:`STEPS_PER_CALL` steps).
     """
     from . import kernel  # on first use: importing it imports numba and loads the machine code
+    from .numba_typing import memoized_typing
 
     gkind, gpar, gacc = motion.kernel_input()
     if output_times is None:
@@ -138,14 +141,17 @@ def simulate(cabinet: Cabinet, motion: Motion, *, rtol: float = DEFAULT_RTOL,
     carry[layout.T], carry[layout.H] = float(initial.time), -1.0
     carry[layout.Y0:layout.K0] = np.asarray(initial.y, dtype=np.float64)
     code = choose_method(method, rtol)
-    while True:
-        # in slices of STEPS_PER_CALL trial steps, coming back to Python in between:
-        # signal handlers run there (Ctrl-C, SIGTERM) and a cancelled batch stops
-        kernel.integrate(carry, t_out, gkind, gpar, gacc, p, code, float(rtol), float(atol),
-                         float(max_step), int(max_steps), STEPS_PER_CALL, out_y, out_s, stats)
-        if stats[layout.STATUS] != layout.PAUSED:
-            break
-        raise_if_cancelled()
+    # the first call compiles the kernel (or loads it from numba's cache)
+    with nullcontext() if kernel.integrate.signatures else memoized_typing():
+        while True:
+            # in slices of STEPS_PER_CALL trial steps, coming back to Python in between:
+            # signal handlers run there (Ctrl-C, SIGTERM) and a cancelled batch stops
+            kernel.integrate(carry, t_out, gkind, gpar, gacc, p, code, float(rtol),
+                             float(atol), float(max_step), int(max_steps), STEPS_PER_CALL,
+                             out_y, out_s, stats)
+            if stats[layout.STATUS] != layout.PAUSED:
+                break
+            raise_if_cancelled()
     if stats[layout.STATUS] != layout.OK:
         reason = "step size collapsed" if stats[layout.STATUS] == layout.STEP_TOO_SMALL \
             else f"more than {max_steps} steps"
