@@ -126,9 +126,12 @@ BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 #: call site, which costs more compile time than the call costs at run time: the ground
 #: piece (local_ground) inlined at its three sites was 0.7 s of a 5.3 s cold compile,
 #: every IR-inlined helper of integrate 0.8 s, for 3 % of a run. Calls LLVM finds cheap
-#: it still inlines in the linked module.
-_jit = njit(cache=True, nogil=True, fastmath=_FAST)
-_helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True, _nrt=False)
+#: it still inlines in the linked module. None has the C wrapper numba otherwise builds
+#: and compiles for every function (for passing it as a first-class function value),
+#: 0.18 s of a cold compile.
+_jit = njit(cache=True, nogil=True, fastmath=_FAST, no_cfunc_wrapper=True)
+_helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True,
+               no_cfunc_wrapper=True, _nrt=False)
 _inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always")
 #: The isolator law of the models, compiled into the right-hand side.
 _slope = _inline(bouc_wen_slope)
