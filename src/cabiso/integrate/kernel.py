@@ -128,8 +128,9 @@ BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 #: every IR-inlined helper of integrate 0.8 s, for 3 % of a run. Calls LLVM finds cheap
 #: it still inlines in the linked module. None has the C wrapper numba otherwise builds
 #: and compiles for every function (for passing it as a first-class function value),
-#: 0.18 s of a cold compile.
-_jit = njit(cache=True, nogil=True, fastmath=_FAST, no_cfunc_wrapper=True)
+#: 0.18 s of a cold compile; and none counts references (the kernel allocates nothing and
+#: its caller holds the arrays), 0.1 s more.
+_jit = njit(cache=True, nogil=True, fastmath=_FAST, no_cfunc_wrapper=True, _nrt=False)
 _helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True,
                no_cfunc_wrapper=True, _nrt=False)
 _inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always")
