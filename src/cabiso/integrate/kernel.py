@@ -276,7 +276,7 @@ def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1):
     return ynew, k7, err
 
 
-@_inline
+@_helper
 def store(out, row, y):
     """Write the state tuple y into out[row] (unrolled: tuples index fastest so)."""
     out[row, D] = y[D]
