@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from numba import int64, njit
 
 from ..models.isolator import bouc_wen_slope
 from .layout import (
@@ -130,7 +130,10 @@ BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 #: and compiles for every function (for passing it as a first-class function value),
 #: 0.18 s of a cold compile; and none counts references (the kernel allocates nothing and
 #: its caller holds the arrays), 0.1 s more.
-_jit = njit(cache=True, nogil=True, fastmath=_FAST, no_cfunc_wrapper=True, _nrt=False)
+#: integrate's ``side`` (the Illinois end that moved last) is typed int64 from its start,
+#: ``side = 0``, so that illinois_bracket compiles once, not also for the literal 0.
+_jit = njit(cache=True, nogil=True, fastmath=_FAST, no_cfunc_wrapper=True, _nrt=False,
+           locals={"side": int64})
 _helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True,
                no_cfunc_wrapper=True, _nrt=False)
 _inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always")
