@@ -131,7 +131,9 @@ BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 #: 0.18 s of a cold compile; and none counts references (the kernel allocates nothing and
 #: its caller holds the arrays), 0.1 s more.
 #: integrate's ``side`` (the Illinois end that moved last) is typed int64 from its start,
-#: ``side = 0``, so that illinois_bracket compiles once, not also for the literal 0.
+#: ``side = 0``, so that illinois_bracket compiles once, not also for the literal 0. Each
+#: signature of the builtins min, max and int is a function numba compiles of its own
+#: (20 ms each): integrate converts with int64() and takes its minima two by two.
 _jit = njit(cache=True, nogil=True, fastmath=_FAST, no_cfunc_wrapper=True, _nrt=False,
            locals={"side": int64})
 _helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True,
@@ -471,7 +473,7 @@ def integrate(carry, t_out, gkind, gpar, gacc, p, method, rtol, atol, hmax, max_
             stats[STICK_PHASES] += 1
         k1 = rhs(t - ts, y[D], y[V], y[W], s, p, gkind, g0, g1)
     else:
-        s = int(carry[MODE])
+        s = int64(carry[MODE])
         k1 = (carry[K0], carry[K0 + 1], carry[K0 + 2], carry[K0 + 3], carry[K0 + 4],
               carry[K0 + 5], carry[K0 + 6])
     stats[STATUS] = OK
@@ -520,7 +522,7 @@ def integrate(carry, t_out, gkind, gpar, gacc, p, method, rtol, atol, hmax, max_
             stats[ACCEPTED] += 1
         else:
             # ---- sliding in direction s: one error-controlled step ----
-            hh = min(h, hmax, t_end - t)
+            hh = min(min(h, hmax), t_end - t)
             lands = hh >= t_end - t
             if lands:
                 hh = t_end - t
