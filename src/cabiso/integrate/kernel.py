@@ -150,7 +150,7 @@ def sample_interval(t, t0, dt, count):
     and k settled on them (the division rounds), so every caller agrees on them."""
     if t < t0:
         return -1
-    k = min(int(math.floor((t - t0) / dt)), count - 1)
+    k = min(math.floor((t - t0) / dt), count - 1)  # numba's math.floor is an int64
     while k < count - 1 and t0 + (k + 1) * dt <= t:
         k += 1
     while k > 0 and t0 + k * dt > t:
