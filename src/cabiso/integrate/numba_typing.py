@@ -8,6 +8,10 @@ pairs, repeat the search each time: about 1.1 s of a 4.9 s cold compile of the 1
 kernel. Within :func:`memoized_typing` the answer of each pair is looked up after its
 first search. The answer depends on the function and the argument types only (literal
 values included, as they are part of the types), so the compiled code is the same.
+Calls of compiled functions (dispatchers) and methods are typed as before.
+
+It replaces a method of numba's internals for the duration of the block; where a numba
+version has no such method, the block changes nothing.
 """
 
 from __future__ import annotations
@@ -15,9 +19,12 @@ from __future__ import annotations
 import threading
 from contextlib import contextmanager
 
-from numba.core.types.functions import BaseFunction
+try:
+    from numba.core.types.functions import BaseFunction
+except ImportError:  # a numba of another layout: type as numba does
+    BaseFunction = None
 
-_search = BaseFunction.get_call_type
+_search = getattr(BaseFunction, "get_call_type", None)
 _lock = threading.Lock()
 _users = 0
 _known: dict = {}
@@ -42,6 +49,9 @@ def memoized_typing():
     and removed, with what it remembered, when the last one leaves.
     """
     global _users
+    if _search is None:
+        yield
+        return
     with _lock:
         if _users == 0:
             BaseFunction.get_call_type = _memoized_call_type
