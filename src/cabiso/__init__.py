@@ -48,7 +48,16 @@ def compile_kernels() -> None:
     process of its own: numba's freshly compiled code, in the process that compiled
     it, can round a result in its last digit differently from the cached machine code
     that every later process loads, so no result should come from a compiling process.
+    numba's typing is memoized meanwhile (:mod:`cabiso.integrate.numba_typing`).
     """
+    from .integrate.numba_typing import memoized_typing
+
+    with memoized_typing():
+        _compile_each_kernel()
+
+
+def _compile_each_kernel() -> None:
+    """Run each compiled path of :func:`compile_kernels` once, on a small input."""
     import numpy as np
 
     simulate = __getattr__("simulate")
