@@ -141,8 +141,10 @@ def simulate(cabinet: Cabinet, motion: Motion, *, rtol: float = DEFAULT_RTOL,
     carry[layout.T], carry[layout.H] = float(initial.time), -1.0
     carry[layout.Y0:layout.K0] = np.asarray(initial.y, dtype=np.float64)
     code = choose_method(method, rtol)
-    # the first call compiles the kernel (or loads it from numba's cache)
-    with nullcontext() if kernel.integrate.signatures else memoized_typing():
+    # the first call compiles the kernel, or loads it from numba's cache (a stand-in that
+    # times the kernel, as benchmarks/bench_speed.py puts, has no signatures)
+    first = not getattr(kernel.integrate, "signatures", True)
+    with memoized_typing() if first else nullcontext():
         while True:
             # in slices of STEPS_PER_CALL trial steps, coming back to Python in between:
             # signal handlers run there (Ctrl-C, SIGTERM) and a cancelled batch stops
