@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from numba import int64, njit
 
 from ..models.isolator import bouc_wen_slope
 from .layout import (
@@ -126,9 +126,18 @@ BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 #: call site, which costs more compile time than the call costs at run time: the ground
 #: piece (local_ground) inlined at its three sites was 0.7 s of a 5.3 s cold compile,
 #: every IR-inlined helper of integrate 0.8 s, for 3 % of a run. Calls LLVM finds cheap
-#: it still inlines in the linked module.
-_jit = njit(cache=True, nogil=True, fastmath=_FAST)
-_helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True, _nrt=False)
+#: it still inlines in the linked module. None has the C wrapper numba otherwise builds
+#: and compiles for every function (for passing it as a first-class function value),
+#: 0.18 s of a cold compile; and none counts references (the kernel allocates nothing and
+#: its caller holds the arrays), 0.1 s more.
+#: integrate's ``side`` (the Illinois end that moved last) is typed int64 from its start,
+#: ``side = 0``, so that illinois_bracket compiles once, not also for the literal 0. Each
+#: signature of the builtins min, max and int is a function numba compiles of its own
+#: (20 ms each): integrate converts with int64() and takes its minima two by two.
+_jit = njit(cache=True, nogil=True, fastmath=_FAST, no_cfunc_wrapper=True, _nrt=False,
+           locals={"side": int64})
+_helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True,
+               no_cfunc_wrapper=True, _nrt=False)
 _inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always")
 #: The isolator law of the models, compiled into the right-hand side.
 _slope = _inline(bouc_wen_slope)
@@ -141,7 +150,7 @@ def sample_interval(t, t0, dt, count):
     and k settled on them (the division rounds), so every caller agrees on them."""
     if t < t0:
         return -1
-    k = min(int(math.floor((t - t0) / dt)), count - 1)
+    k = min(math.floor((t - t0) / dt), count - 1)  # numba's math.floor is an int64
     while k < count - 1 and t0 + (k + 1) * dt <= t:
         k += 1
     while k > 0 and t0 + k * dt > t:
@@ -272,7 +281,7 @@ def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1):
     return ynew, k7, err
 
 
-@_inline
+@_helper
 def store(out, row, y):
     """Write the state tuple y into out[row] (unrolled: tuples index fastest so)."""
     out[row, D] = y[D]
@@ -464,7 +473,7 @@ def integrate(carry, t_out, gkind, gpar, gacc, p, method, rtol, atol, hmax, max_
             stats[STICK_PHASES] += 1
         k1 = rhs(t - ts, y[D], y[V], y[W], s, p, gkind, g0, g1)
     else:
-        s = int(carry[MODE])
+        s = int64(carry[MODE])
         k1 = (carry[K0], carry[K0 + 1], carry[K0 + 2], carry[K0 + 3], carry[K0 + 4],
               carry[K0 + 5], carry[K0 + 6])
     stats[STATUS] = OK
@@ -513,7 +522,7 @@ def integrate(carry, t_out, gkind, gpar, gacc, p, method, rtol, atol, hmax, max_
             stats[ACCEPTED] += 1
         else:
             # ---- sliding in direction s: one error-controlled step ----
-            hh = min(h, hmax, t_end - t)
+            hh = min(min(h, hmax), t_end - t)
             lands = hh >= t_end - t
             if lands:
                 hh = t_end - t
