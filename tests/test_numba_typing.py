@@ -55,3 +55,20 @@ def test_threads_leave_numba_as_it_was():
     for thread in threads:
         thread.join()
     assert BaseFunction.get_call_type is search
+
+
+def test_a_numba_method_of_other_arguments_is_left_alone():
+    assert numba_typing.takes_call_type_arguments(BaseFunction.get_call_type)
+    assert not numba_typing.takes_call_type_arguments(lambda self, context, args: None)
+    assert not numba_typing.takes_call_type_arguments(
+        lambda self, context, args, kws, depth: None)
+
+
+def test_compiling_only_before_the_first_compile():
+    fresh = njit(_source)
+    assert isinstance(numba_typing.compiling(fresh), type(memoized_typing()))
+    fresh(0.5, 2)
+    with numba_typing.compiling(fresh):
+        assert BaseFunction.get_call_type is numba_typing._search  # nothing installed
+    with numba_typing.compiling(lambda: None):  # a stand-in counts as compiled
+        assert BaseFunction.get_call_type is numba_typing._search

@@ -11,20 +11,35 @@ values included, as they are part of the types), so the compiled code is the sam
 Calls of compiled functions (dispatchers) and methods are typed as before.
 
 It replaces a method of numba's internals for the duration of the block; where a numba
-version has no such method, the block changes nothing.
+version has no such method, or one that takes other arguments, the block changes nothing.
 """
 
 from __future__ import annotations
 
+import inspect
 import threading
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 
 try:
     from numba.core.types.functions import BaseFunction
 except ImportError:  # a numba of another layout: type as numba does
     BaseFunction = None
 
+
+
+def takes_call_type_arguments(method) -> bool:
+    """Whether ``method`` has the arguments of the numba method this module stands in
+    for, (self, context, args, kws)."""
+    try:
+        names = list(inspect.signature(method).parameters)
+    except (TypeError, ValueError):
+        return False
+    return names == ["self", "context", "args", "kws"]
+
+
 _search = getattr(BaseFunction, "get_call_type", None)
+if _search is not None and not takes_call_type_arguments(_search):
+    _search = None
 _lock = threading.Lock()
 _users = 0
 _known: dict = {}
@@ -64,3 +79,12 @@ def memoized_typing():
             if _users == 0:
                 BaseFunction.get_call_type = _search
                 _known.clear()
+
+
+def compiling(dispatcher):
+    """:func:`memoized_typing` if ``dispatcher`` (a numba function) has not been compiled
+    or loaded in this process yet, so its first call compiles or loads it; else nothing.
+    Anything else (a stand-in that times the kernel, as benchmarks/bench_speed.py puts)
+    counts as compiled."""
+    return memoized_typing() if not getattr(dispatcher, "signatures", True) \
+        else nullcontext()

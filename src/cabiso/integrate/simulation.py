@@ -10,8 +10,6 @@ continuation). The result is a :class:`~cabiso.integrate.response.Response`.
 
 from __future__ import annotations
 
-from contextlib import nullcontext
-
 import numpy as np
 
 from ..errors import IntegrationError
@@ -119,7 +117,7 @@ def simulate(cabinet: Cabinet, motion: Motion, *, rtol: float = DEFAULT_RTOL,
         cancelled (a long run checks every :data:`STEPS_PER_CALL` steps).
     """
     from . import kernel  # on first use: importing it imports numba and loads the machine code
-    from .numba_typing import memoized_typing
+    from .numba_typing import compiling
 
     gkind, gpar, gacc = motion.kernel_input()
     if output_times is None:
@@ -141,10 +139,7 @@ def simulate(cabinet: Cabinet, motion: Motion, *, rtol: float = DEFAULT_RTOL,
     carry[layout.T], carry[layout.H] = float(initial.time), -1.0
     carry[layout.Y0:layout.K0] = np.asarray(initial.y, dtype=np.float64)
     code = choose_method(method, rtol)
-    # the first call compiles the kernel, or loads it from numba's cache (a stand-in that
-    # times the kernel, as benchmarks/bench_speed.py puts, has no signatures)
-    first = not getattr(kernel.integrate, "signatures", True)
-    with memoized_typing() if first else nullcontext():
+    with compiling(kernel.integrate):
         while True:
             # in slices of STEPS_PER_CALL trial steps, coming back to Python in between:
             # signal handlers run there (Ctrl-C, SIGTERM) and a cancelled batch stops

@@ -68,6 +68,7 @@ from .layout3d import (
     state_size,
 )
 from .motion import Motion
+from .numba_typing import compiling
 from .response3d import Response3D
 from .simulation import DEFAULT_ATOL, DEFAULT_RTOL, STEPS_PER_CALL, choose_method
 
@@ -159,13 +160,14 @@ def simulate3d(cabinet: Cabinet3D, motion: Motion, *, rtol: float = DEFAULT_RTOL
         if t_out[0] < carry[C_T]:
             raise ValueError("output_times must not start before the initial state")
     code = choose_method(method, rtol)
-    while True:
-        kernel3d.integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, code, float(rtol),
-                             float(atol), float(max_step), int(max_steps), STEPS_PER_CALL,
-                             out_y, out_mode, out_aux, stats)
-        if stats[STATUS] != PAUSED:
-            break
-        raise_if_cancelled()
+    with compiling(kernel3d.integrate3d):
+        while True:
+            kernel3d.integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, code, float(rtol),
+                                 float(atol), float(max_step), int(max_steps),
+                                 STEPS_PER_CALL, out_y, out_mode, out_aux, stats)
+            if stats[STATUS] != PAUSED:
+                break
+            raise_if_cancelled()
     if stats[STATUS] != OK:
         reason = {STEP_TOO_SMALL: "step size collapsed",
                   FRICTION_FAILED: "a friction problem (stick or release) did not converge"
