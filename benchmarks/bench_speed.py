@@ -71,15 +71,17 @@ def kernel_share(func, repeat=3):
     integrator's calls [s] (the integrator timed through a wrapper)."""
     from cabiso.integrate import kernel
 
-    compiled, spent = kernel.integrate, [0.0]
+    compiled, spent = dict(kernel.INTEGRATE), [0.0]
 
-    def integrate(*args):
-        t0 = time.thread_time()
-        compiled(*args)
-        spent[0] += time.thread_time() - t0
+    def timed(integrate):
+        def call(*args):
+            t0 = time.thread_time()
+            integrate(*args)
+            spent[0] += time.thread_time() - t0
+        return call
 
     best = (np.inf, 0.0)
-    kernel.integrate = integrate
+    kernel.INTEGRATE.update({code: timed(f) for code, f in compiled.items()})
     try:
         for _ in range(repeat):
             spent[0] = 0.0
@@ -87,7 +89,7 @@ def kernel_share(func, repeat=3):
             func()
             best = min(best, (time.thread_time() - t0, spent[0]))
     finally:
-        kernel.integrate = compiled
+        kernel.INTEGRATE.update(compiled)
     return best
 
 
@@ -136,9 +138,7 @@ def compiled_costs(cabinet, motion):
     the first sample interval of ``motion`` (each call's result feeds the next)."""
     from numba import njit
 
-    from cabiso.integrate import kernel, layout
-
-    method = layout.DP5
+    from cabiso.integrate import kernel
 
     # the kernel's own argument types (the state a tuple, s an int64 variable), so that
     # the loops call its cached specialisations and add none to the cache
@@ -147,7 +147,7 @@ def compiled_costs(cabinet, motion):
         y = (y0[0], y0[1], y0[2], y0[3], y0[4], y0[5], y0[6])
         k1 = kernel.rhs(0.0, y[0], y[1], y[2], s, p, gkind, g0, g1)
         for _ in range(count):
-            y, k1, _ = kernel.rk_step(method, 0.0, y, k1, h, s, p, gkind, g0, g1)
+            y, k1, _ = kernel.dormand_prince_step(0.0, y, k1, h, s, p, gkind, g0, g1)
         return y[0]
 
     @njit

@@ -57,9 +57,9 @@ def study_run(tmp_path_factory):
     return folder, json.loads(stdout.getvalue()), stdout.getvalue(), stderr.getvalue()
 
 
-#: The compiled functions that results pass through: (module, entry function);
-#: ``cabiso.compile_kernels`` compiles them all.
-COMPILED = (("integrate.kernel", "integrate"), ("integrate.kernel3d", "integrate3d"),
+#: The compiled functions that results pass through: (module, entry function, or a dict
+#: of them); ``cabiso.compile_kernels`` compiles them all.
+COMPILED = (("integrate.kernel", "INTEGRATE"), ("integrate.kernel3d", "integrate3d"),
             ("integrate.summary", "_summary_pass"), ("motions.oscillator", "_advance_blocks"))
 
 
@@ -75,12 +75,13 @@ def pytest_sessionstart(session):
     for name, entry in COMPILED:
         module = importlib.import_module(f"cabiso.{name}")
         source = Path(module.__file__).stat().st_mtime
-        cache = Path(getattr(module, entry)._cache._cache_path)
-        stem = f"{Path(module.__file__).stem}.{entry}"
-        if not any(index.stat().st_mtime >= source for index in cache.glob(f"{stem}-*.nbi")):
-            subprocess.run([sys.executable, "-c", "import cabiso; cabiso.compile_kernels()"],
-                           check=True)
-            return
+        found = getattr(module, entry)
+        for dispatcher in found.values() if isinstance(found, dict) else (found,):
+            index = Path(dispatcher._cache._cache_file._index_path)
+            if not index.exists() or index.stat().st_mtime < source:
+                subprocess.run([sys.executable, "-c",
+                                "import cabiso; cabiso.compile_kernels()"], check=True)
+                return
 
 
 def pytest_unconfigure(config):

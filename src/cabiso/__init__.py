@@ -61,7 +61,8 @@ def _compile_each_kernel() -> None:
     import numpy as np
 
     simulate = __getattr__("simulate")
-    simulate(Cabinet(), HarmonicMotion(1.0, 1.0, 1.0))
+    for method in ("dp5", "bs3"):  # each Runge-Kutta pair has its kernel
+        simulate(Cabinet(), HarmonicMotion(1.0, 1.0, 1.0), method=method)
     plan = __getattr__("Cabinet3D")(Cabinet(), __getattr__("PlanGeometry").rectangle(
         0.6, 0.7, cm_x=0.05, yaw_inertia=11.7))
     __getattr__("simulate3d")(plan, __getattr__("HarmonicOrbit").orbit(

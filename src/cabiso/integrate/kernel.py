@@ -37,8 +37,9 @@ numba's on-disk cache (``cache=True``) is keyed on this file alone: after an edi
 that function, touch this file (and :mod:`cabiso.experiments.characterisation`, which
 inlines it too) so the cached machine code is rebuilt.
 
-A run can pause and continue exactly: :func:`integrate` keeps everything it carries
-from step to step in ``carry`` (slots ``T``, ``H``, ``MODE``, ``Y0``, ``K0``) and the
+A run can pause and continue exactly: the kernel (``integrate`` of :func:`integrator`,
+one per Runge-Kutta pair, in :data:`INTEGRATE`) keeps everything it carries from step
+to step in ``carry`` (slots ``T``, ``H``, ``MODE``, ``Y0``, ``K0``) and the
 next output row in ``stats[NEXT_OUTPUT]``, and returns with status ``PAUSED`` after
 ``budget`` trial steps, so the caller can look at signals and cancellation between
 calls (:func:`cabiso.integrate.simulation.simulate`).
@@ -56,6 +57,7 @@ from .layout import (
     ACCEPTED,
     BS3,
     DIP,
+    DP5,
     E_FRICTION,
     E_HYSTERETIC,
     E_INPUT,
@@ -222,8 +224,31 @@ def rhs(t, d, v, w, s, p, gkind, g0, g1):
 
 
 @_helper
-def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1):
-    """One step of size h from (t, y) with k1 = f(t, y) of the chosen pair (t counted
+def bogacki_shampine_step(t, y, k1, h, s, p, gkind, g0, g1):
+    """One Bogacki-Shampine 3(2) step of size h from (t, y) with k1 = f(t, y), as
+    :func:`dormand_prince_step`."""
+    d, v, w = y[D], y[V], y[W]
+    k2 = rhs(t + 0.5 * h, d + h * (0.5 * k1[0]), v + h * (0.5 * k1[1]),
+             w + h * (0.5 * k1[2]), s, p, gkind, g0, g1)
+    k3 = rhs(t + 0.75 * h, d + h * (0.75 * k2[0]), v + h * (0.75 * k2[1]),
+             w + h * (0.75 * k2[2]), s, p, gkind, g0, g1)
+    ynew = (y[0] + h * (BS_B1 * k1[0] + BS_B2 * k2[0] + BS_B3 * k3[0]),
+            y[1] + h * (BS_B1 * k1[1] + BS_B2 * k2[1] + BS_B3 * k3[1]),
+            y[2] + h * (BS_B1 * k1[2] + BS_B2 * k2[2] + BS_B3 * k3[2]),
+            y[3] + h * (BS_B1 * k1[3] + BS_B2 * k2[3] + BS_B3 * k3[3]),
+            y[4] + h * (BS_B1 * k1[4] + BS_B2 * k2[4] + BS_B3 * k3[4]),
+            y[5] + h * (BS_B1 * k1[5] + BS_B2 * k2[5] + BS_B3 * k3[5]),
+            y[6] + h * (BS_B1 * k1[6] + BS_B2 * k2[6] + BS_B3 * k3[6]))
+    k4 = rhs(t + h, ynew[0], ynew[1], ynew[2], s, p, gkind, g0, g1)
+    err = (h * (BS_E1 * k1[0] + BS_E2 * k2[0] + BS_E3 * k3[0] + BS_E4 * k4[0]),
+           h * (BS_E1 * k1[1] + BS_E2 * k2[1] + BS_E3 * k3[1] + BS_E4 * k4[1]),
+           h * (BS_E1 * k1[2] + BS_E2 * k2[2] + BS_E3 * k3[2] + BS_E4 * k4[2]))
+    return ynew, k4, err
+
+
+@_helper
+def dormand_prince_step(t, y, k1, h, s, p, gkind, g0, g1):
+    """One Dormand-Prince 5(4) step of size h from (t, y) with k1 = f(t, y) (t counted
     from the origin of the ground piece, see :func:`rhs`).
 
     Returns (the solution at t + h, f there (FSAL), the embedded error estimate of
@@ -232,24 +257,6 @@ def rk_step(method, t, y, k1, h, s, p, gkind, g0, g1):
     need only d, d', w, and the energies are combined once, for the solution.
     """
     d, v, w = y[D], y[V], y[W]
-    if method == BS3:
-        k2 = rhs(t + 0.5 * h, d + h * (0.5 * k1[0]), v + h * (0.5 * k1[1]),
-                 w + h * (0.5 * k1[2]), s, p, gkind, g0, g1)
-        k3 = rhs(t + 0.75 * h, d + h * (0.75 * k2[0]), v + h * (0.75 * k2[1]),
-                 w + h * (0.75 * k2[2]), s, p, gkind, g0, g1)
-        ynew = (y[0] + h * (BS_B1 * k1[0] + BS_B2 * k2[0] + BS_B3 * k3[0]),
-                y[1] + h * (BS_B1 * k1[1] + BS_B2 * k2[1] + BS_B3 * k3[1]),
-                y[2] + h * (BS_B1 * k1[2] + BS_B2 * k2[2] + BS_B3 * k3[2]),
-                y[3] + h * (BS_B1 * k1[3] + BS_B2 * k2[3] + BS_B3 * k3[3]),
-                y[4] + h * (BS_B1 * k1[4] + BS_B2 * k2[4] + BS_B3 * k3[4]),
-                y[5] + h * (BS_B1 * k1[5] + BS_B2 * k2[5] + BS_B3 * k3[5]),
-                y[6] + h * (BS_B1 * k1[6] + BS_B2 * k2[6] + BS_B3 * k3[6]))
-        k4 = rhs(t + h, ynew[0], ynew[1], ynew[2], s, p, gkind, g0, g1)
-        err = (h * (BS_E1 * k1[0] + BS_E2 * k2[0] + BS_E3 * k3[0] + BS_E4 * k4[0]),
-               h * (BS_E1 * k1[1] + BS_E2 * k2[1] + BS_E3 * k3[1] + BS_E4 * k4[1]),
-               h * (BS_E1 * k1[2] + BS_E2 * k2[2] + BS_E3 * k3[2] + BS_E4 * k4[2]))
-        return ynew, k4, err
-    # Dormand-Prince 5(4)
     k2 = rhs(t + C2 * h, d + h * (A21 * k1[0]), v + h * (A21 * k1[1]),
              w + h * (A21 * k1[2]), s, p, gkind, g0, g1)
     k3 = rhs(t + C3 * h, d + h * (A31 * k1[0] + A32 * k2[0]),
@@ -411,236 +418,251 @@ def release_time(ta, tb, y, p, gkind, gpar, gacc):
     return hi
 
 
-@_jit
-def integrate(carry, t_out, gkind, gpar, gacc, p, method, rtol, atol, hmax, max_steps,
-              budget, out_y, out_s, stats):
-    """Integrate from the state in ``carry`` and store the state at the times of ``t_out``.
+def integrator(method):
+    """The kernel ``integrate`` of the Runge-Kutta pair ``method`` (DP5, Dormand-Prince
+    5(4), or BS3, Bogacki-Shampine 3(2)), compiled on its own.
 
-    A call returns when every output is stored (status OK), when it fails, or after
-    ``budget`` trial steps (status PAUSED): calling it again with the same arrays then
-    continues exactly where it stopped, as if it had not.
-
-    Parameters
-    ----------
-    carry : float64[NCARRY]
-        In and out: time [s] (slot T), next step size [s] (H; <= 0 chooses one), mode
-        (MODE: NaN to start, the mode then follows from y and the demand), the state y
-        (d [m], d' [m/s], w [-], energies [J]) from slot Y0, and f(t, y) from K0 (set
-        at the start).
-    t_out : float64[:]
-        Increasing output times [s], >= the start time.
-    gkind, gpar, gacc : ground input (see module docstring).
-    p : float64[11]
-        Parameters (module docstring).
-    method : int
-        DP5 (Dormand-Prince 5(4)) or BS3 (Bogacki-Shampine 3(2)).
-    rtol, atol : float
-        Relative and absolute tolerance on d [m], d' [m/s], w [-].
-    hmax : float
-        Largest step [s].
-    max_steps : int
-        Give up (status TOO_MANY_STEPS) once this many trial steps of any kind
-        (accepted, rejected, mode changes) have been taken in all calls.
-    budget : int
-        Trial steps this call may take before it pauses.
-    out_y : float64[len(t_out), NSTATE]
-        Filled with the states at t_out.
-    out_s : int8[len(t_out)]
-        Filled with the mode (-1, 0 stuck, +1) at t_out.
-    stats : int64[NSTATS]
-        In and out, zero to start: the counters of the slots ACCEPTED ... TRIALS, the
-        STATUS and the NEXT_OUTPUT row.
+    The pair is a constant of the compiled function (a closure variable), so numba drops
+    the other pair's branches before it types the function: a first run compiles only
+    the pair it uses (the default tolerance uses DP5; 0.2 s of a 3.45 s cold compile).
+    numba's on-disk cache keys each on the value of ``method``.
     """
-    # step factor 0.9 err^(-1/(q+1)), written on the squared norm
-    expo = -1.0 / 6.0 if method == BS3 else -0.1
-    grow_limit = 0.9 ** (-1.0 / expo)  # below it the step factor is >= 1
-    t = carry[T]
-    y = (carry[Y0], carry[Y0 + 1], carry[Y0 + 2], carry[Y0 + 3], carry[Y0 + 4],
-         carry[Y0 + 5], carry[Y0 + 6])
-    tiny = 1e-12 * (p[P_MASS] * 1.0 + 1.0)
-    h = carry[H]
-    if h <= 0.0:
-        h = min(hmax, 1e-3)
-    g0, g1, ts, tb = local_ground(t, gkind, gpar, gacc)
-    if math.isnan(carry[MODE]):  # the start
-        if y[V] > 0.0:
-            s = 1
-        elif y[V] < 0.0:
-            s = -1
-        else:
-            s = slip_direction(t, y, p, gkind, gpar, gacc, 0.0, tiny)
-        if s == 0:
-            stats[STICK_PHASES] += 1
-        k1 = rhs(t - ts, y[D], y[V], y[W], s, p, gkind, g0, g1)
-    else:
-        s = int64(carry[MODE])
-        k1 = (carry[K0], carry[K0 + 1], carry[K0 + 2], carry[K0 + 3], carry[K0 + 4],
-              carry[K0 + 5], carry[K0 + 6])
-    stats[STATUS] = OK
-    nout = t_out.shape[0]
-    iout = stats[NEXT_OUTPUT]
-    stop = stats[TRIALS] + budget
-    # outputs at the start time itself
-    while iout < nout and t_out[iout] <= t:
-        store(out_y, iout, y)
-        out_s[iout] = s
-        iout += 1
-    while iout < nout:
-        if stats[TRIALS] >= max_steps:
-            stats[STATUS] = TOO_MANY_STEPS
-            break
-        if stats[TRIALS] >= stop:
-            stats[STATUS] = PAUSED
-            break
-        stats[TRIALS] += 1
-        t_target = t_out[iout]
-        if t >= tb:  # the next piece of the ground input (t only moves forward)
-            g0, g1, ts, tb = local_ground(t, gkind, gpar, gacc)
-        t_stop = tb
-        if s == 0 and gkind == HARMONIC:
-            # while stuck, the demand is monotonic between extrema of sin(omega t)
-            omega = gpar[G_OMEGA]
-            kx = math.floor((omega * t - 0.5 * math.pi) / math.pi) + 1.0
-            t_stop = (kx * math.pi + 0.5 * math.pi) / omega
-            if t_stop <= t:
-                t_stop = ((kx + 1.0) * math.pi + 0.5 * math.pi) / omega
-        t_end = t_target if t_stop >= t_target else t_stop
-        if s == 0:
-            # ---- stuck: d' = 0 exactly, state frozen; look for the release ----
-            cap = p[P_COUNT] * p[P_FRICTION]
-            fa = static_demand(t_end, y[D], y[W], p, gkind, gpar, gacc)
-            if abs(fa) > cap:
-                t = release_time(t, t_end, y, p, gkind, gpar, gacc)
-                y = (y[D], 0.0, y[W], y[E_INPUT], y[E_VISCOUS], y[E_FRICTION],
-                     y[E_HYSTERETIC])
-                s = slip_direction(t, y, p, gkind, gpar, gacc, 0.0, 0.0)
-                if s == 0:  # exactly at capacity: step past it
-                    s = 1 if fa > 0 else -1
-                k1 = rhs(t - ts, y[D], y[V], y[W], s, p, gkind, g0, g1)
+
+    @_jit
+    def integrate(carry, t_out, gkind, gpar, gacc, p, rtol, atol, hmax, max_steps, budget,
+                  out_y, out_s, stats):
+        """Integrate from the state in ``carry`` and store the state at the times of ``t_out``.
+
+        A call returns when every output is stored (status OK), when it fails, or after
+        ``budget`` trial steps (status PAUSED): calling it again with the same arrays then
+        continues exactly where it stopped, as if it had not.
+
+        Parameters
+        ----------
+        carry : float64[NCARRY]
+            In and out: time [s] (slot T), next step size [s] (H; <= 0 chooses one), mode
+            (MODE: NaN to start, the mode then follows from y and the demand), the state y
+            (d [m], d' [m/s], w [-], energies [J]) from slot Y0, and f(t, y) from K0 (set
+            at the start).
+        t_out : float64[:]
+            Increasing output times [s], >= the start time.
+        gkind, gpar, gacc : ground input (see module docstring).
+        p : float64[11]
+            Parameters (module docstring).
+        rtol, atol : float
+            Relative and absolute tolerance on d [m], d' [m/s], w [-].
+        hmax : float
+            Largest step [s].
+        max_steps : int
+            Give up (status TOO_MANY_STEPS) once this many trial steps of any kind
+            (accepted, rejected, mode changes) have been taken in all calls.
+        budget : int
+            Trial steps this call may take before it pauses.
+        out_y : float64[len(t_out), NSTATE]
+            Filled with the states at t_out.
+        out_s : int8[len(t_out)]
+            Filled with the mode (-1, 0 stuck, +1) at t_out.
+        stats : int64[NSTATS]
+            In and out, zero to start: the counters of the slots ACCEPTED ... TRIALS, the
+            STATUS and the NEXT_OUTPUT row.
+        """
+        # step factor 0.9 err^(-1/(q+1)), written on the squared norm
+        expo = -1.0 / 6.0 if method == BS3 else -0.1
+        rk_step = bogacki_shampine_step if method == BS3 else dormand_prince_step
+        grow_limit = 0.9 ** (-1.0 / expo)  # below it the step factor is >= 1
+        t = carry[T]
+        y = (carry[Y0], carry[Y0 + 1], carry[Y0 + 2], carry[Y0 + 3], carry[Y0 + 4],
+             carry[Y0 + 5], carry[Y0 + 6])
+        tiny = 1e-12 * (p[P_MASS] * 1.0 + 1.0)
+        h = carry[H]
+        if h <= 0.0:
+            h = min(hmax, 1e-3)
+        g0, g1, ts, tb = local_ground(t, gkind, gpar, gacc)
+        if math.isnan(carry[MODE]):  # the start
+            if y[V] > 0.0:
+                s = 1
+            elif y[V] < 0.0:
+                s = -1
             else:
-                t = t_end
-            stats[ACCEPTED] += 1
+                s = slip_direction(t, y, p, gkind, gpar, gacc, 0.0, tiny)
+            if s == 0:
+                stats[STICK_PHASES] += 1
+            k1 = rhs(t - ts, y[D], y[V], y[W], s, p, gkind, g0, g1)
         else:
-            # ---- sliding in direction s: one error-controlled step ----
-            hh = min(min(h, hmax), t_end - t)
-            lands = hh >= t_end - t
-            if lands:
-                hh = t_end - t
-            if hh <= 1e-14 * max(1.0, abs(t)):
-                # already on the target (round-off): snap
-                t = t_end
-            else:
-                # The trial step of size hh and, if d' = 0 inside it, the steps of the
-                # event iteration share one Runge-Kutta call (compiled once).
-                tl = t - ts
-                tau = hh
-                locating = False
-                outcome = ACCEPT
-                ynew, k7, errn = y, k1, 0.0
-                v0 = v1 = a0 = a1 = 0.0
-                lo = flo = hi = fhi = vscale = 0.0
-                side = 0
-                nit = 0
-                while True:
-                    ystep, kstep, err = rk_step(method, tl, y, k1, tau, s, p, gkind, g0, g1)
-                    if not locating:
-                        ynew, k7 = ystep, kstep
-                        # squared RMS error norm of d, d', w (energies excluded)
-                        sc0 = atol + rtol * max(abs(y[D]), abs(ynew[D]))
-                        sc1 = atol + rtol * max(abs(y[V]), abs(ynew[V]))
-                        sc2 = atol + rtol * max(abs(y[W]), abs(ynew[W]))
-                        errn = ((err[D] / sc0) ** 2 + (err[V] / sc1) ** 2
-                                + (err[W] / sc2) ** 2) / 3.0
-                        if not errn <= 1.0:  # too large, or not a number (overflow)
-                            outcome = REJECT
-                            break
-                        # a dip of s*d' below zero inside the step? cubic Hermite check
-                        v0, v1, a0, a1 = s * y[V], s * ynew[V], s * k1[V], s * k7[V]
-                        dip = v1 > 0.0 and a0 < 0.0 and a1 > 0.0 and \
-                            hermite_min(v0, a0, v1, a1, hh) < 0.0
-                        if dip or (v0 <= 0.0 and v1 < 0.0):
-                            outcome = DIP
-                            break
-                        if v1 > 0.0:
-                            break
-                        # ---- d' = 0 inside (t, t+hh]: Illinois on real RK steps ----
-                        outcome = EVENT
-                        if v1 == 0.0:
-                            break
-                        lo, flo = 0.0, v0
-                        hi, fhi = hh, v1
-                        vscale = 1e-14 * max(v0, -v1)
-                        tau = hermite_root(v0, a0, v1, a1, hh)
-                        locating = True
-                        continue
-                    stats[EVENT_STEPS] += 1
-                    ynew = ystep
-                    fv = s * ystep[V]
-                    if abs(fv) <= vscale:
-                        break
-                    lo, flo, hi, fhi, side = illinois_bracket(tau, fv, lo, flo, hi, fhi,
-                                                              side)
-                    if hi - lo <= 4e-16 * max(1.0, abs(t) + hh):
-                        break
-                    tau = illinois_cut(lo, flo, hi, fhi)
-                    nit += 1
-                    if nit >= 60:
-                        break
-                if outcome == REJECT:
-                    stats[REJECTED] += 1
-                    h = hh * 0.2 if math.isnan(errn) else hh * max(0.2, 0.9 * errn ** expo)
-                    if h < 1e-14 * max(1.0, abs(t)):
-                        stats[STATUS] = STEP_TOO_SMALL
-                        break
-                    continue
-                if outcome == DIP:
-                    # a dip, or leaving d' = 0 the wrong way: shorter steps resolve it
-                    if hh < 1e-12 * max(1.0, abs(t)):
-                        # no shorter step can: d' is zero within rounding. Take the mode
-                        # the demand gives; if it is the one that just failed, the demand
-                        # exceeds the capacity by less than a step can show: stick.
-                        y = (y[D], 0.0, y[W], y[E_INPUT], y[E_VISCOUS], y[E_FRICTION],
-                     y[E_HYSTERETIC])
-                        s_new = slip_direction(t, y, p, gkind, gpar, gacc, float(s), tiny)
-                        s = 0 if s_new == s else s_new
-                        if s == 0:
-                            stats[STICK_PHASES] += 1
-                        else:
-                            k1 = rhs(t - ts, y[D], y[V], y[W], s, p, gkind, g0, g1)
-                        continue
-                    h = 0.5 * hh
-                    stats[REJECTED] += 1
-                    continue
-                if outcome == EVENT:
-                    t = t + tau
-                    y = (ynew[D], 0.0, ynew[W], ynew[E_INPUT], ynew[E_VISCOUS], ynew[E_FRICTION],
-                         ynew[E_HYSTERETIC])
-                    stats[ACCEPTED] += 1
-                    stats[EVENTS] += 1
-                    s = slip_direction(t, y, p, gkind, gpar, gacc, float(s), tiny)
-                    if s == 0:
-                        stats[STICK_PHASES] += 1
-                    else:
-                        k1 = rhs(t - ts, y[D], y[V], y[W], s, p, gkind, g0, g1)
-                    h = max(hh, 1e-6)
-                    continue
-                t = t_end if lands else t + hh
-                y = ynew
-                k1 = k7
-                stats[ACCEPTED] += 1
-                if lands and h >= 5.0 * hh and errn <= grow_limit:
-                    pass  # the controller would keep h: spare the power
-                else:
-                    fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** expo))
-                    h = hh * fac if not lands or fac < 1.0 else max(h, hh * fac)
+            s = int64(carry[MODE])
+            k1 = (carry[K0], carry[K0 + 1], carry[K0 + 2], carry[K0 + 3], carry[K0 + 4],
+                  carry[K0 + 5], carry[K0 + 6])
+        stats[STATUS] = OK
+        nout = t_out.shape[0]
+        iout = stats[NEXT_OUTPUT]
+        stop = stats[TRIALS] + budget
+        # outputs at the start time itself
         while iout < nout and t_out[iout] <= t:
             store(out_y, iout, y)
             out_s[iout] = s
             iout += 1
-    stats[NEXT_OUTPUT] = iout
-    carry[T] = t
-    carry[H] = h
-    carry[MODE] = s
-    for i in range(NSTATE):
-        carry[Y0 + i] = y[i]
-        carry[K0 + i] = k1[i]
+        while iout < nout:
+            if stats[TRIALS] >= max_steps:
+                stats[STATUS] = TOO_MANY_STEPS
+                break
+            if stats[TRIALS] >= stop:
+                stats[STATUS] = PAUSED
+                break
+            stats[TRIALS] += 1
+            t_target = t_out[iout]
+            if t >= tb:  # the next piece of the ground input (t only moves forward)
+                g0, g1, ts, tb = local_ground(t, gkind, gpar, gacc)
+            t_stop = tb
+            if s == 0 and gkind == HARMONIC:
+                # while stuck, the demand is monotonic between extrema of sin(omega t)
+                omega = gpar[G_OMEGA]
+                kx = math.floor((omega * t - 0.5 * math.pi) / math.pi) + 1.0
+                t_stop = (kx * math.pi + 0.5 * math.pi) / omega
+                if t_stop <= t:
+                    t_stop = ((kx + 1.0) * math.pi + 0.5 * math.pi) / omega
+            t_end = t_target if t_stop >= t_target else t_stop
+            if s == 0:
+                # ---- stuck: d' = 0 exactly, state frozen; look for the release ----
+                cap = p[P_COUNT] * p[P_FRICTION]
+                fa = static_demand(t_end, y[D], y[W], p, gkind, gpar, gacc)
+                if abs(fa) > cap:
+                    t = release_time(t, t_end, y, p, gkind, gpar, gacc)
+                    y = (y[D], 0.0, y[W], y[E_INPUT], y[E_VISCOUS], y[E_FRICTION],
+                         y[E_HYSTERETIC])
+                    s = slip_direction(t, y, p, gkind, gpar, gacc, 0.0, 0.0)
+                    if s == 0:  # exactly at capacity: step past it
+                        s = 1 if fa > 0 else -1
+                    k1 = rhs(t - ts, y[D], y[V], y[W], s, p, gkind, g0, g1)
+                else:
+                    t = t_end
+                stats[ACCEPTED] += 1
+            else:
+                # ---- sliding in direction s: one error-controlled step ----
+                hh = min(min(h, hmax), t_end - t)
+                lands = hh >= t_end - t
+                if lands:
+                    hh = t_end - t
+                if hh <= 1e-14 * max(1.0, abs(t)):
+                    # already on the target (round-off): snap
+                    t = t_end
+                else:
+                    # The trial step of size hh and, if d' = 0 inside it, the steps of the
+                    # event iteration share one Runge-Kutta call (compiled once).
+                    tl = t - ts
+                    tau = hh
+                    locating = False
+                    outcome = ACCEPT
+                    ynew, k7, errn = y, k1, 0.0
+                    v0 = v1 = a0 = a1 = 0.0
+                    lo = flo = hi = fhi = vscale = 0.0
+                    side = 0
+                    nit = 0
+                    while True:
+                        ystep, kstep, err = rk_step(tl, y, k1, tau, s, p, gkind, g0, g1)
+                        if not locating:
+                            ynew, k7 = ystep, kstep
+                            # squared RMS error norm of d, d', w (energies excluded)
+                            sc0 = atol + rtol * max(abs(y[D]), abs(ynew[D]))
+                            sc1 = atol + rtol * max(abs(y[V]), abs(ynew[V]))
+                            sc2 = atol + rtol * max(abs(y[W]), abs(ynew[W]))
+                            errn = ((err[D] / sc0) ** 2 + (err[V] / sc1) ** 2
+                                    + (err[W] / sc2) ** 2) / 3.0
+                            if not errn <= 1.0:  # too large, or not a number (overflow)
+                                outcome = REJECT
+                                break
+                            # a dip of s*d' below zero inside the step? cubic Hermite check
+                            v0, v1, a0, a1 = s * y[V], s * ynew[V], s * k1[V], s * k7[V]
+                            dip = v1 > 0.0 and a0 < 0.0 and a1 > 0.0 and \
+                                hermite_min(v0, a0, v1, a1, hh) < 0.0
+                            if dip or (v0 <= 0.0 and v1 < 0.0):
+                                outcome = DIP
+                                break
+                            if v1 > 0.0:
+                                break
+                            # ---- d' = 0 inside (t, t+hh]: Illinois on real RK steps ----
+                            outcome = EVENT
+                            if v1 == 0.0:
+                                break
+                            lo, flo = 0.0, v0
+                            hi, fhi = hh, v1
+                            vscale = 1e-14 * max(v0, -v1)
+                            tau = hermite_root(v0, a0, v1, a1, hh)
+                            locating = True
+                            continue
+                        stats[EVENT_STEPS] += 1
+                        ynew = ystep
+                        fv = s * ystep[V]
+                        if abs(fv) <= vscale:
+                            break
+                        lo, flo, hi, fhi, side = illinois_bracket(tau, fv, lo, flo, hi, fhi,
+                                                                  side)
+                        if hi - lo <= 4e-16 * max(1.0, abs(t) + hh):
+                            break
+                        tau = illinois_cut(lo, flo, hi, fhi)
+                        nit += 1
+                        if nit >= 60:
+                            break
+                    if outcome == REJECT:
+                        stats[REJECTED] += 1
+                        h = hh * 0.2 if math.isnan(errn) else hh * max(0.2, 0.9 * errn ** expo)
+                        if h < 1e-14 * max(1.0, abs(t)):
+                            stats[STATUS] = STEP_TOO_SMALL
+                            break
+                        continue
+                    if outcome == DIP:
+                        # a dip, or leaving d' = 0 the wrong way: shorter steps resolve it
+                        if hh < 1e-12 * max(1.0, abs(t)):
+                            # no shorter step can: d' is zero within rounding. Take the mode
+                            # the demand gives; if it is the one that just failed, the demand
+                            # exceeds the capacity by less than a step can show: stick.
+                            y = (y[D], 0.0, y[W], y[E_INPUT], y[E_VISCOUS], y[E_FRICTION],
+                         y[E_HYSTERETIC])
+                            s_new = slip_direction(t, y, p, gkind, gpar, gacc, float(s), tiny)
+                            s = 0 if s_new == s else s_new
+                            if s == 0:
+                                stats[STICK_PHASES] += 1
+                            else:
+                                k1 = rhs(t - ts, y[D], y[V], y[W], s, p, gkind, g0, g1)
+                            continue
+                        h = 0.5 * hh
+                        stats[REJECTED] += 1
+                        continue
+                    if outcome == EVENT:
+                        t = t + tau
+                        y = (ynew[D], 0.0, ynew[W], ynew[E_INPUT], ynew[E_VISCOUS],
+                             ynew[E_FRICTION], ynew[E_HYSTERETIC])
+                        stats[ACCEPTED] += 1
+                        stats[EVENTS] += 1
+                        s = slip_direction(t, y, p, gkind, gpar, gacc, float(s), tiny)
+                        if s == 0:
+                            stats[STICK_PHASES] += 1
+                        else:
+                            k1 = rhs(t - ts, y[D], y[V], y[W], s, p, gkind, g0, g1)
+                        h = max(hh, 1e-6)
+                        continue
+                    t = t_end if lands else t + hh
+                    y = ynew
+                    k1 = k7
+                    stats[ACCEPTED] += 1
+                    if lands and h >= 5.0 * hh and errn <= grow_limit:
+                        pass  # the controller would keep h: spare the power
+                    else:
+                        fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** expo))
+                        h = hh * fac if not lands or fac < 1.0 else max(h, hh * fac)
+            while iout < nout and t_out[iout] <= t:
+                store(out_y, iout, y)
+                out_s[iout] = s
+                iout += 1
+        stats[NEXT_OUTPUT] = iout
+        carry[T] = t
+        carry[H] = h
+        carry[MODE] = s
+        for i in range(NSTATE):
+            carry[Y0 + i] = y[i]
+            carry[K0 + i] = k1[i]
+
+    return integrate
+
+
+#: The kernel of each Runge-Kutta pair, by its code (layout.DP5, layout.BS3).
+INTEGRATE = {DP5: integrator(DP5), BS3: integrator(BS3)}

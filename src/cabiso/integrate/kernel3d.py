@@ -186,9 +186,9 @@ def integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, method, rtol, atol, hma
                 max_steps, budget, out_y, out_mode, out_aux, stats):
     """Integrate from the state in ``carry``, storing the state at the times of ``t_out``.
 
-    Like :func:`cabiso.integrate.kernel.integrate`: returns when every output is
-    stored (status OK), on failure, or after ``budget`` trial steps (PAUSED; calling
-    again continues exactly). Arrays are laid out in :mod:`cabiso.integrate.layout3d`.
+    Like the 1-D kernel (:func:`cabiso.integrate.kernel.integrator`): returns when every
+    output is stored (status OK), on failure, or after ``budget`` trial steps (PAUSED;
+    calling again continues exactly). Arrays are laid out in :mod:`cabiso.integrate.layout3d`.
 
     Parameters
     ----------

@@ -138,14 +138,13 @@ def simulate(cabinet: Cabinet, motion: Motion, *, rtol: float = DEFAULT_RTOL,
     carry = np.full(layout.NCARRY, np.nan)
     carry[layout.T], carry[layout.H] = float(initial.time), -1.0
     carry[layout.Y0:layout.K0] = np.asarray(initial.y, dtype=np.float64)
-    code = choose_method(method, rtol)
-    with compiling(kernel.integrate):
+    integrate = kernel.INTEGRATE[choose_method(method, rtol)]
+    with compiling(integrate):
         while True:
             # in slices of STEPS_PER_CALL trial steps, coming back to Python in between:
             # signal handlers run there (Ctrl-C, SIGTERM) and a cancelled batch stops
-            kernel.integrate(carry, t_out, gkind, gpar, gacc, p, code, float(rtol),
-                             float(atol), float(max_step), int(max_steps), STEPS_PER_CALL,
-                             out_y, out_s, stats)
+            integrate(carry, t_out, gkind, gpar, gacc, p, float(rtol), float(atol),
+                      float(max_step), int(max_steps), STEPS_PER_CALL, out_y, out_s, stats)
             if stats[layout.STATUS] != layout.PAUSED:
                 break
             raise_if_cancelled()
