@@ -133,7 +133,7 @@ BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 #: 0.18 s of a cold compile; and none counts references (the kernel allocates nothing and
 #: its caller holds the arrays), 0.1 s more.
 #: integrate's ``side`` (the Illinois end that moved last) is typed int64 from its start,
-#: ``side = 0``, so that illinois_bracket compiles once, not also for the literal 0. Each
+#: ``side = 0``, so that illinois_step compiles once, not also for the literal 0. Each
 #: signature of the builtins min, max and int is a function numba compiles of its own
 #: (20 ms each): integrate converts with int64() and takes its minima two by two.
 _jit = njit(cache=True, nogil=True, fastmath=_FAST, no_cfunc_wrapper=True, _nrt=False,
@@ -329,27 +329,27 @@ def hermite_min(v0, a0, v1, a1, h):
 
 
 @_helper
-def illinois_bracket(cut, fv, lo, flo, hi, fhi, side):
-    """The bracket of a root after a trial at ``cut`` of value ``fv`` (positive on the
-    ``lo`` side), by the Illinois method: the end that stays twice in a row has its
-    value halved. Returns (lo, flo, hi, fhi, side), side +1 when ``lo`` moved."""
+def illinois_step(cut, fv, lo, flo, hi, fhi, side):
+    """One step of the Illinois method on the bracket [lo, hi] of a root (values flo > 0
+    at ``lo``, fhi < 0 at ``hi``) after a trial at ``cut`` of value ``fv``: the end that
+    stays twice in a row has its value halved; the next trial is the new bracket's
+    secant point, or its midpoint where rounding puts the secant point outside.
+
+    Returns (lo, flo, hi, fhi, side, the next trial), side +1 when ``lo`` moved. One
+    function, not two: each compiled function costs some 25 ms of a cold compile.
+    """
     if fv > 0.0:
         if side == 1:
             fhi *= 0.5
-        return cut, fv, hi, fhi, 1
-    if side == -1:
-        flo *= 0.5
-    return lo, flo, cut, fv, -1
-
-
-@_helper
-def illinois_cut(lo, flo, hi, fhi):
-    """The next trial of the bracket [lo, hi]: its secant point, or its midpoint where
-    rounding puts the secant point outside."""
-    cut = lo + (hi - lo) * flo / (flo - fhi)
-    if cut <= lo or cut >= hi:
-        cut = 0.5 * (lo + hi)
-    return cut
+        lo, flo, side = cut, fv, 1
+    else:
+        if side == -1:
+            flo *= 0.5
+        hi, fhi, side = cut, fv, -1
+    following = lo + (hi - lo) * flo / (flo - fhi)
+    if following <= lo or following >= hi:
+        following = 0.5 * (lo + hi)
+    return lo, flo, hi, fhi, side, following
 
 
 @_helper
@@ -594,11 +594,11 @@ def integrator(method):
                         fv = s * ystep[V]
                         if abs(fv) <= vscale:
                             break
-                        lo, flo, hi, fhi, side = illinois_bracket(tau, fv, lo, flo, hi, fhi,
-                                                                  side)
+                        lo, flo, hi, fhi, side, following = illinois_step(tau, fv, lo, flo,
+                                                                          hi, fhi, side)
                         if hi - lo <= 4e-16 * max(1.0, abs(t) + hh):
                             break
-                        tau = illinois_cut(lo, flo, hi, fhi)
+                        tau = following
                         nit += 1
                         if nit >= 60:
                             break

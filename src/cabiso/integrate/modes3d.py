@@ -26,7 +26,7 @@ from .friction3d import (
     PIVOT_TWIST,
     holds,
 )
-from .kernel import hermite_min, hermite_root, illinois_bracket, illinois_cut
+from .kernel import hermite_min, hermite_root, illinois_step
 from .layout3d import (
     EVENT_STEPS,
     EVENTS,
@@ -360,12 +360,12 @@ def locate_event(method, tau, y, k1, hh, value, value0, which, mode, pj, sgn, nr
             which = wv
         if abs(fv) <= 1e-14:
             break
-        lo, flo, hi, fhi, side = illinois_bracket(cut, fv, lo, flo, hi, fhi, side)
+        lo, flo, hi, fhi, side, following = illinois_step(cut, fv, lo, flo, hi, fhi, side)
         nit += 1
         if hi - lo <= 4e-16 * t_scale or nit >= 60:
             if fv > 0.0 and cut != hi:  # end on the far side of the zero
                 cut = hi
                 continue
             break
-        cut = illinois_cut(lo, flo, hi, fhi)
+        cut = following
     return cut_at, which, fjx1, fjy1, cj1
