@@ -17,7 +17,9 @@ equal accuracy, its time split, spectra against no spectra, start-up and cold co
 4. ``cabiso --help`` and the slowest sub-command's ``--help`` (best of 5 fresh
    processes, bytecode cached as after an install).
 5. Cold compile: a fresh process with an empty numba cache, to the end of its first
-   ``simulate``.
+   ``simulate`` (best of 2); the same with the cache filled (best of 3, as after an
+   install: numba's import and set-up, the kernel's load, the run), and the difference,
+   what compiling costs.
 6. The kernel against its floor (Sturno 270 at SF 1, default tolerance): trial steps
    and right-hand-side evaluations per record sample, the kernel's time per sample and
    per trial step, against one Dormand-Prince step and one right-hand side timed alone
@@ -30,6 +32,7 @@ Run: python benchmarks/bench_speed.py   (about a minute; needs openseespy)
 
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
@@ -111,14 +114,28 @@ def leaf_commands(parser, prefix=()):
             for c in leaf_commands(sub, prefix + (name,))]
 
 
-def cold_compile_s():
+def first_run_s(cache: str) -> float:
+    """A fresh process's first ``simulate`` (Sturno 270), with numba's cache in ``cache``
+    [s]: from after ``import cabiso`` (numba is imported on first use) to the result."""
     code = ("import time, cabiso\nt = time.perf_counter()\n"
             f"cabiso.simulate(cabiso.Cabinet(), cabiso.read_record({str(STURNO270)!r}))\n"
             "print(time.perf_counter() - t)")
-    with tempfile.TemporaryDirectory() as cache:
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                             env=ENV | {"NUMBA_CACHE_DIR": cache}, check=True)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=ENV | {"NUMBA_CACHE_DIR": cache}, check=True)
     return float(out.stdout.split()[-1])
+
+
+def cold_and_warm_first_run_s(repeat=2):
+    """Best of ``repeat`` first runs with an empty numba cache (cold: numba compiles the
+    kernel) and best of ``repeat`` + 1 with the cache those filled (warm: numba's import
+    and set-up, the cached machine code's load and the run, as after an install) [s]."""
+    cold, warm = math.inf, math.inf
+    for _ in range(repeat):
+        with tempfile.TemporaryDirectory() as cache:
+            cold = min(cold, first_run_s(cache))
+            for _ in range(repeat + 1):
+                warm = min(warm, first_run_s(cache))
+    return cold, warm
 
 
 def cli_seismic(scales, *extra):
@@ -277,7 +294,7 @@ def main():
     helps = {" ".join(c): wall([str(CABISO), *c, "--help"], repeat=3)
              for c in leaf_commands(build_parser())}
     slowest = max(helps, key=helps.get)
-    t_cold = cold_compile_s()
+    t_cold, t_warm = cold_and_warm_first_run_s()
 
     # 6. the kernel against its floor
     floor = kernel_floor_rows(cabinet, motion)
@@ -305,6 +322,10 @@ def main():
          f"{helps[slowest] / 0.3:.2f} of 0.3 s"),
         ("cold compile of the kernel + first run (empty numba cache)", f"{t_cold:.2f} s",
          f"{t_cold / 3:.2f} of 3 s"),
+        ("  the same first run with the cache filled (numba's import, the kernel's load)",
+         f"{t_warm:.2f} s", f"{t_warm / t_cold:.0%} of the cold one"),
+        ("  the compile: cold first run - warm first run", f"{t_cold - t_warm:.2f} s",
+         f"{(t_cold - t_warm) / 3:.2f} of 3 s"),
         *floor,
     ]
     print()

@@ -127,11 +127,12 @@ BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 #: Inlining at the IR level makes numba type and lower the helper's body again at every
 #: call site, which costs more compile time than the call costs at run time: the ground
 #: piece (local_ground) inlined at its three sites was 0.7 s of a 5.3 s cold compile,
-#: every IR-inlined helper of integrate 0.8 s, for 3 % of a run. Calls LLVM finds cheap
-#: it still inlines in the linked module. None has the C wrapper numba otherwise builds
-#: and compiles for every function (for passing it as a first-class function value),
-#: 0.18 s of a cold compile; and none counts references (the kernel allocates nothing and
-#: its caller holds the arrays), 0.1 s more.
+#: every IR-inlined helper of integrate 0.8 s; compiled on their own and without reference
+#: counting, a run takes 2.60 ms against 2.70 ms inlined (LLVM still inlines the calls it
+#: finds cheap, in the module the helpers are linked into). None has the C wrapper numba
+#: otherwise builds and compiles for every function (for passing it as a first-class
+#: function value), 0.18 s of a cold compile; and none counts references (the kernel
+#: allocates nothing and its caller holds the arrays), 0.1 s more.
 #: integrate's ``side`` (the Illinois end that moved last) is typed int64 from its start,
 #: ``side = 0``, so that illinois_step compiles once, not also for the literal 0. Each
 #: signature of the builtins min, max and int is a function numba compiles of its own
