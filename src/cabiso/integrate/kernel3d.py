@@ -80,7 +80,7 @@ from .forces3d import (
     rhs,
 )
 from .friction3d import NONE
-from .kernel import hermite_min
+from .kernel import hermite_min, next_step
 from .layout3d import (
     A_N0,
     A_TH,
@@ -146,7 +146,7 @@ from .modes3d import (
     stuck_interval,
 )
 from .rk3d import rk_step
-from .slow3d import after_imex, imex_step, slow_isolators
+from .slow3d import IMEX_EXPO, IMEX_GROW_LIMIT, after_imex, imex_step, slow_isolators
 
 
 @_jit
@@ -336,7 +336,7 @@ def integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, method, rtol, atol, hma
             errn = error_norm(y, ynew, err, rtol, atol, length)
             if not errn <= 1.0:
                 stats[REJECTED] += 1
-                h = hh * 0.2 if math.isnan(errn) else hh * max(0.2, 0.9 * errn ** -0.25)
+                h = next_step(h, hh, errn, IMEX_EXPO, IMEX_GROW_LIMIT, False, lands)
                 if h < 1e-14 * max(1.0, abs(t)):
                     stats[STATUS] = STEP_TOO_SMALL
                     break
@@ -352,8 +352,7 @@ def integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, method, rtol, atol, hma
             if not ok:
                 stats[STATUS] = FRICTION_FAILED
                 break
-            fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** -0.25))
-            h = hh * fac if not lands or fac < 1.0 else max(h, hh * fac)
+            h = next_step(h, hh, errn, IMEX_EXPO, IMEX_GROW_LIMIT, True, lands)
             continue
         refl, fjx1, fjy1, cj1 = rk_step(method, tau, y, k1, hh, mode, pj, sgn, nref, piece,
                                         gkind, p, iso, ynew, knew, err, ytmp, kst, nload,
@@ -361,7 +360,7 @@ def integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, method, rtol, atol, hma
         errn = error_norm(y, ynew, err, rtol, atol, length)
         if not errn <= 1.0:
             stats[REJECTED] += 1
-            h = hh * 0.2 if math.isnan(errn) else hh * max(0.2, 0.9 * errn ** expo)
+            h = next_step(h, hh, errn, expo, grow_limit, False, lands)
             if h < 1e-14 * max(1.0, abs(t)):
                 stats[STATUS] = STEP_TOO_SMALL
                 break
@@ -453,11 +452,7 @@ def integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, method, rtol, atol, hma
         if mode == SLIDE:
             refresh_directions(y, iso, p, nref)
         stats[ACCEPTED] += 1
-        if lands and h >= 5.0 * hh and errn <= grow_limit:
-            pass  # the controller would keep h: spare the power
-        else:
-            fac = 5.0 if errn == 0.0 else min(5.0, max(0.2, 0.9 * errn ** expo))
-            h = hh * fac if not lands or fac < 1.0 else max(h, hh * fac)
+        h = next_step(h, hh, errn, expo, grow_limit, True, lands)
     stats[NEXT_OUTPUT] = iout
     carry[C_T] = t
     carry[C_H] = h

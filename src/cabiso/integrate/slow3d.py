@@ -56,6 +56,11 @@ from .release3d import release_twist
 #: delta = 1 - 1/(2 gamma); implicit part L-stable and stiffly accurate.
 IMEX_GAMMA = 1.0 - 1.0 / math.sqrt(2.0)
 IMEX_DELTA = 1.0 - 1.0 / (2.0 * IMEX_GAMMA)
+#: Step-size control of the IMEX pair (:func:`cabiso.integrate.kernel.next_step`) on its
+#: squared error norm: the estimate (the IMEX Euler step) is of order 1, so the exponent
+#: is -1/4, and the norm at or below which the step factor is >= 1 is 0.9^4.
+IMEX_EXPO = -0.25
+IMEX_GROW_LIMIT = 0.9 ** 4
 #: Structure of an implicit friction stage's answer: the body held, pivoting, sliding.
 HELD_STAGE, PIVOT_STAGE, SLIDE_STAGE, FAILED_STAGE = 0, 1, 2, -1
 
