@@ -17,8 +17,8 @@ equal accuracy, its time split, spectra against no spectra, start-up and cold co
 4. ``cabiso --help`` and the slowest sub-command's ``--help`` (best of 5 fresh
    processes, bytecode cached as after an install).
 5. Cold compile: a fresh process with an empty numba cache, to the end of its first
-   ``simulate`` (best of 2); the same with the cache filled (best of 3, as after an
-   install: numba's import and set-up, the kernel's load, the run), and the difference,
+   ``simulate``, then the same with the cache it filled (as after an install: numba's
+   import and set-up, the kernel's load, the run), best of 2 each, and the difference,
    what compiling costs.
 6. The kernel against its floor (Sturno 270 at SF 1, default tolerance): trial steps
    and right-hand-side evaluations per record sample, the kernel's time per sample and
@@ -127,14 +127,13 @@ def first_run_s(cache: str) -> float:
 
 def cold_and_warm_first_run_s(repeat=2):
     """Best of ``repeat`` first runs with an empty numba cache (cold: numba compiles the
-    kernel) and best of ``repeat`` + 1 with the cache those filled (warm: numba's import
-    and set-up, the cached machine code's load and the run, as after an install) [s]."""
+    kernel), each followed by one with the cache it filled (warm: numba's import and
+    set-up, the cached machine code's load and the run, as after an install) [s]."""
     cold, warm = math.inf, math.inf
     for _ in range(repeat):
         with tempfile.TemporaryDirectory() as cache:
             cold = min(cold, first_run_s(cache))
-            for _ in range(repeat + 1):
-                warm = min(warm, first_run_s(cache))
+            warm = min(warm, first_run_s(cache))
     return cold, warm
 
 
