@@ -302,19 +302,19 @@ def store(out, row, y):
 
 
 @_helper
-def next_step(h, hh, errn, expo, grow_limit, accepted, lands):
+def next_step(h, hh, errn, expo, grow_limit, lands):
     """The step-size controller of the embedded pairs: the step [s] to take after one of
     hh [s] with the squared error norm ``errn`` [-], hh 0.9 errn^expo, where
     expo = -1 / (2 (q + 1)) for an error estimate of order q (Hairer, Norsett & Wanner,
     Solving ODEs I, II.4).
 
-    Rejected (``accepted`` false): at least hh / 5, and hh / 5 when errn is NaN (an
-    overflow). Accepted: between hh / 5 and 5 hh; a step cut short to land on a target
+    Rejected (errn > 1, or NaN: an overflow): at least hh / 5, and hh / 5 when errn is
+    NaN. Accepted (errn <= 1): between hh / 5 and 5 hh; a step cut short to land on a target
     (``lands``) keeps the larger planned step ``h`` unless the error asks for less.
     ``grow_limit`` = 0.9^(-1/expo): at or below it the factor is >= 1, so with h >= 5 hh
     the answer is h without the power.
     """
-    if not accepted:
+    if not errn <= 1.0:
         return hh * 0.2 if math.isnan(errn) else hh * max(0.2, 0.9 * errn ** expo)
     if lands and h >= 5.0 * hh and errn <= grow_limit:
         return h
@@ -626,7 +626,7 @@ def integrator(method):
                             break
                     if outcome == REJECT:
                         stats[REJECTED] += 1
-                        h = next_step(h, hh, errn, expo, grow_limit, False, lands)
+                        h = next_step(h, hh, errn, expo, grow_limit, lands)
                         if h < 1e-14 * max(1.0, abs(t)):
                             stats[STATUS] = STEP_TOO_SMALL
                             break
@@ -666,7 +666,7 @@ def integrator(method):
                     y = ynew
                     k1 = k7
                     stats[ACCEPTED] += 1
-                    h = next_step(h, hh, errn, expo, grow_limit, True, lands)
+                    h = next_step(h, hh, errn, expo, grow_limit, lands)
             while iout < nout and t_out[iout] <= t:
                 store(out_y, iout, y)
                 out_s[iout] = s

@@ -336,7 +336,7 @@ def integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, method, rtol, atol, hma
             errn = error_norm(y, ynew, err, rtol, atol, length)
             if not errn <= 1.0:
                 stats[REJECTED] += 1
-                h = next_step(h, hh, errn, IMEX_EXPO, IMEX_GROW_LIMIT, False, lands)
+                h = next_step(h, hh, errn, IMEX_EXPO, IMEX_GROW_LIMIT, lands)
                 if h < 1e-14 * max(1.0, abs(t)):
                     stats[STATUS] = STEP_TOO_SMALL
                     break
@@ -352,7 +352,7 @@ def integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, method, rtol, atol, hma
             if not ok:
                 stats[STATUS] = FRICTION_FAILED
                 break
-            h = next_step(h, hh, errn, IMEX_EXPO, IMEX_GROW_LIMIT, True, lands)
+            h = next_step(h, hh, errn, IMEX_EXPO, IMEX_GROW_LIMIT, lands)
             continue
         refl, fjx1, fjy1, cj1 = rk_step(method, tau, y, k1, hh, mode, pj, sgn, nref, piece,
                                         gkind, p, iso, ynew, knew, err, ytmp, kst, nload,
@@ -360,7 +360,7 @@ def integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, method, rtol, atol, hma
         errn = error_norm(y, ynew, err, rtol, atol, length)
         if not errn <= 1.0:
             stats[REJECTED] += 1
-            h = next_step(h, hh, errn, expo, grow_limit, False, lands)
+            h = next_step(h, hh, errn, expo, grow_limit, lands)
             if h < 1e-14 * max(1.0, abs(t)):
                 stats[STATUS] = STEP_TOO_SMALL
                 break
@@ -452,7 +452,7 @@ def integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, method, rtol, atol, hma
         if mode == SLIDE:
             refresh_directions(y, iso, p, nref)
         stats[ACCEPTED] += 1
-        h = next_step(h, hh, errn, expo, grow_limit, True, lands)
+        h = next_step(h, hh, errn, expo, grow_limit, lands)
     stats[NEXT_OUTPUT] = iout
     carry[C_T] = t
     carry[C_H] = h
