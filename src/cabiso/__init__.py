@@ -48,7 +48,8 @@ def compile_kernels() -> None:
     process of its own: numba's freshly compiled code, in the process that compiled
     it, can round a result in its last digit differently from the cached machine code
     that every later process loads, so no result should come from a compiling process.
-    numba's typing is memoized meanwhile (:mod:`cabiso.integrate.numba_typing`).
+    numba's typing is memoized meanwhile (:mod:`cabiso.integrate.numba_typing`), and the
+    kernels go through a shorter pipeline (:mod:`cabiso.integrate.numba_pipeline`).
     """
     from .integrate.numba_typing import memoized_typing
 

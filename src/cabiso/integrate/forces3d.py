@@ -77,6 +77,7 @@ from .layout3d import (
     VY,
     Z0,
 )
+from .numba_pipeline import KernelCompiler
 
 #: The models' plain-Python laws (the plan law over the one-axis one), compiled inline
 #: wherever the kernel calls them; registered here so that the models import no numba.
@@ -88,9 +89,11 @@ _FAST = {"contract", "reassoc", "nsz", "arcp"}
 #: but the entry point (which allocates its work arrays) are compiled without numba's
 #: reference counting (``_nrt=False``): they only read and write arrays they are given,
 #: and the counting would cost every array passed to an inlined helper two atomic
-#: operations, a third of a step's time.
-_jit = njit(cache=True, nogil=True, fastmath=_FAST, _nrt=False)
-_entry = njit(cache=True, nogil=True, fastmath=_FAST)
+#: operations, a third of a step's time. All go through numba's pipeline less the passes
+#: the kernel has nothing for (:mod:`cabiso.integrate.numba_pipeline`; cold 18.5 -> 16.5 s).
+_jit = njit(cache=True, nogil=True, fastmath=_FAST, _nrt=False,
+           pipeline_class=KernelCompiler)
+_entry = njit(cache=True, nogil=True, fastmath=_FAST, pipeline_class=KernelCompiler)
 _inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always", _nrt=False)
 
 

@@ -51,11 +51,13 @@ import numpy as np
 from numba import njit
 
 from .layout3d import I_RX, I_RY
+from .numba_pipeline import KernelCompiler
 
 _FAST = {"contract", "reassoc", "nsz", "arcp"}
 #: Compiled without numba's reference counting (``_nrt=False``, as the plan kernel's
 #: helpers): the functions only read and write the arrays they are given.
-_jit = njit(cache=True, nogil=True, fastmath=_FAST, _nrt=False)
+_jit = njit(cache=True, nogil=True, fastmath=_FAST, _nrt=False,
+           pipeline_class=KernelCompiler)
 _inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always", _nrt=False)
 
 #: "No isolator", as a typed (not literal) integer: a literal argument would compile a

@@ -101,6 +101,7 @@ from .layout import (
     V,
     W,
 )
+from .numba_pipeline import KernelCompiler
 
 #: LLVM fast-math flags that keep inf and NaN semantics (the kernel uses inf).
 _FAST = {"contract", "reassoc", "nsz", "arcp"}
@@ -137,10 +138,12 @@ BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 #: ``side = 0``, so that illinois_step compiles once, not also for the literal 0. Each
 #: signature of the builtins min, max and int is a function numba compiles of its own
 #: (20 ms each): integrate converts with int64() and takes its minima two by two.
+#: All are compiled through :class:`~cabiso.integrate.numba_pipeline.KernelCompiler`,
+#: numba's pipeline less the passes the kernel has nothing for (0.4 s of a cold run).
 _jit = njit(cache=True, nogil=True, fastmath=_FAST, no_cfunc_wrapper=True, _nrt=False,
-           locals={"side": int64})
+           locals={"side": int64}, pipeline_class=KernelCompiler)
 _helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True,
-               no_cfunc_wrapper=True, _nrt=False)
+               no_cfunc_wrapper=True, _nrt=False, pipeline_class=KernelCompiler)
 _inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always")
 #: The isolator law of the models, compiled into the right-hand side.
 _slope = _inline(bouc_wen_slope)
