@@ -1,29 +1,33 @@
 """A shorter numba compile pipeline for the kernels: :class:`KernelCompiler`.
 
-numba compiles every function through the same list of passes, most of which look for
-constructs the kernels never use. Each pass walks the whole function's IR, and numba's
-IR analysis runs again after each one that may change it, so on the 1-D kernel (some
-5400 IR statements, half of them dels) the passes below cost about 0.4 s of a 3.4 s
-cold first run, and 2 s of the plan kernel's 18.5 s. The
-kernels' functions are compiled with numba's own nopython pipeline (so a newer numba's
-new passes are kept) less:
+numba compiles every function through the same list of passes, several of which look
+for constructs the kernels never use. Each pass walks the whole function's IR, and
+numba's IR analysis runs again after each one that may change it, so on the 1-D kernel
+(half of whose IR statements were dels) the passes below cost about 0.4 s of a 3.4 s
+cold first run, and 2 s of the plan kernel's 18.5 s. The kernels' functions are
+compiled with numba's own nopython pipeline (so a newer numba's new passes are kept)
+less:
 
 - the passes for constructs the kernels do not contain: ``with`` blocks (WithLifting),
   functions defined or comprehensions written inside them (InlineClosureLikes,
   MakeFunctionToJitFunction), ``raise`` with run-time arguments (RewriteDynamicRaises),
   ``numba.literally`` and ``literal_unroll`` (FindLiterallyCalls, LiteralUnroll), and
   the rewrites after typing, which fuse NumPy array expressions and index by string
-  literals (NopythonRewrites). A kernel that used one of them would fail to compile, loudly;
-  none would compile to other code;
+  literals (NopythonRewrites, which numba's own ``no_rewrites`` option also leaves out).
+  Were a kernel to use one of them, numba would stop with a compile error (array
+  expressions it would compile unfused);
 - the ``del`` of each variable after its last use, which numba's IR legalisation adds
   so that lowering releases the references the variable holds: a function compiled
-  without reference counting (``_nrt=False``, as every kernel function is) releases
-  nothing there, so its IR is checked as numba checks it (no phi nodes, no dels yet) and
-  lowered without them. A function with reference counting keeps numba's legalisation.
+  without reference counting (``_nrt=False``, as all kernel functions but the plan
+  kernel's entry point are) releases nothing there, so its IR is checked as numba
+  checks it (no phi nodes, no dels yet) and lowered without them. A function with
+  reference counting keeps numba's legalisation, dels included.
 
-The machine code is the same: the runs of ``tests/test_numba_pipeline.py`` are identical
-to the last bit with numba's default pipeline. Where a numba lacks these passes (another
-layout of its internals), the kernels compile with numba's default pipeline.
+The results are the same to the last bit: ``tests/test_numba_pipeline.py`` compiles the
+1-D kernel in two fresh processes, with this pipeline and with numba's, and compares
+the runs (the plan kernel's were compared likewise when this was written). Where a
+numba lacks these passes (another layout of its internals), the kernels compile with
+numba's default pipeline.
 """
 
 from __future__ import annotations
