@@ -101,6 +101,7 @@ from .layout import (
     V,
     W,
 )
+from .numba_pipeline import KernelCompiler
 
 #: LLVM fast-math flags that keep inf and NaN semantics (the kernel uses inf).
 _FAST = {"contract", "reassoc", "nsz", "arcp"}
@@ -137,10 +138,12 @@ BS_E1, BS_E2, BS_E3, BS_E4 = -5 / 72, 1 / 12, 1 / 9, -1 / 8
 #: ``side = 0``, so that illinois_step compiles once, not also for the literal 0. Each
 #: signature of the builtins min, max and int is a function numba compiles of its own
 #: (20 ms each): integrate converts with int64() and takes its minima two by two.
+#: All are compiled through :class:`~cabiso.integrate.numba_pipeline.KernelCompiler`,
+#: numba's pipeline less the passes the kernel has nothing for (0.4 s of a cold run).
 _jit = njit(cache=True, nogil=True, fastmath=_FAST, no_cfunc_wrapper=True, _nrt=False,
-           locals={"side": int64})
+           locals={"side": int64}, pipeline_class=KernelCompiler)
 _helper = njit(cache=True, nogil=True, fastmath=_FAST, no_cpython_wrapper=True,
-               no_cfunc_wrapper=True, _nrt=False)
+               no_cfunc_wrapper=True, _nrt=False, pipeline_class=KernelCompiler)
 _inline = njit(cache=True, nogil=True, fastmath=_FAST, inline="always")
 #: The isolator law of the models, compiled into the right-hand side.
 _slope = _inline(bouc_wen_slope)
@@ -302,19 +305,19 @@ def store(out, row, y):
 
 
 @_helper
-def next_step(h, hh, errn, expo, grow_limit, accepted, lands):
+def next_step(h, hh, errn, expo, grow_limit, lands):
     """The step-size controller of the embedded pairs: the step [s] to take after one of
     hh [s] with the squared error norm ``errn`` [-], hh 0.9 errn^expo, where
     expo = -1 / (2 (q + 1)) for an error estimate of order q (Hairer, Norsett & Wanner,
     Solving ODEs I, II.4).
 
-    Rejected (``accepted`` false): at least hh / 5, and hh / 5 when errn is NaN (an
-    overflow). Accepted: between hh / 5 and 5 hh; a step cut short to land on a target
+    Rejected (errn > 1, or NaN: an overflow): at least hh / 5, and hh / 5 when errn is
+    NaN. Accepted (errn <= 1): between hh / 5 and 5 hh; a step cut short to land on a target
     (``lands``) keeps the larger planned step ``h`` unless the error asks for less.
     ``grow_limit`` = 0.9^(-1/expo): at or below it the factor is >= 1, so with h >= 5 hh
     the answer is h without the power.
     """
-    if not accepted:
+    if not errn <= 1.0:
         return hh * 0.2 if math.isnan(errn) else hh * max(0.2, 0.9 * errn ** expo)
     if lands and h >= 5.0 * hh and errn <= grow_limit:
         return h
@@ -626,7 +629,7 @@ def integrator(method):
                             break
                     if outcome == REJECT:
                         stats[REJECTED] += 1
-                        h = next_step(h, hh, errn, expo, grow_limit, False, lands)
+                        h = next_step(h, hh, errn, expo, grow_limit, lands)
                         if h < 1e-14 * max(1.0, abs(t)):
                             stats[STATUS] = STEP_TOO_SMALL
                             break
@@ -666,7 +669,7 @@ def integrator(method):
                     y = ynew
                     k1 = k7
                     stats[ACCEPTED] += 1
-                    h = next_step(h, hh, errn, expo, grow_limit, True, lands)
+                    h = next_step(h, hh, errn, expo, grow_limit, lands)
             while iout < nout and t_out[iout] <= t:
                 store(out_y, iout, y)
                 out_s[iout] = s
