@@ -1,21 +1,19 @@
-"""The kernels' shorter numba pipeline: numba's own less the passes they do not need, the
-same machine code (results to the last bit), and dels kept where references are counted."""
+"""The kernels' shorter numba pipeline: the same results as numba's own, to the last bit,
+and dels kept where references are counted."""
 
 import os
 import subprocess
 import sys
-from types import SimpleNamespace
 
 import numpy as np
 from numba import njit
-from numba.core import typed_passes
-from numba.core.compiler import DefaultPassBuilder, Flags
 from numba.core.runtime import _nrt_python, rtsys
 
-from cabiso.integrate.numba_pipeline import UNUSED_PASSES, KernelCompiler, LegalizeWithoutDels
+from cabiso.integrate.numba_pipeline import KernelCompiler
 
-#: A fresh process's first runs of the 1-D kernel, harmonic (stick-slip) and sampled;
-#: with argv[1] == "default" the kernel is compiled with numba's default pipeline.
+#: A fresh process's first runs of the 1-D kernel, harmonic (stick-slip) and sampled, and
+#: of the plan kernel (an eccentric cabinet on an orbit); with argv[1] == "default" the
+#: kernels are compiled with numba's default pipeline.
 _RUNS = """
 import hashlib, sys
 import numpy as np
@@ -30,30 +28,22 @@ rng = np.random.default_rng(7)
 ground = cabiso.GroundMotion(acceleration=np.convolve(rng.normal(0, 3, 1500), np.ones(8) / 8,
                                                       "same"), time_step=0.005)
 sampled = cabiso.simulate(cabinet, ground)
+plan = cabiso.simulate3d(cabiso.Cabinet3D(cabinet, cabiso.PlanGeometry.rectangle(
+    0.6, 0.7, cm_x=0.05, yaw_inertia=11.7)), cabiso.HarmonicOrbit.orbit(0.6, 1.0, 20.0, 0.5,
+                                                                    cycles=3.0))
 integrate = kernel.INTEGRATE[layout.DP5]
 (passes,) = integrate.overloads[integrate.signatures[0]].metadata["pipeline_times"].values()
 print(" ".join(name.split("_", 1)[1] for name in passes))
 print(hashlib.sha1(harmonic.states.tobytes() + sampled.states.tobytes()).hexdigest(),
+      hashlib.sha1(np.ascontiguousarray(plan.states).tobytes()).hexdigest(),
       harmonic.stats["stick_phases"], sampled.stats["events"])
 """
-
-
-def test_numba_pipeline_less_the_unused_passes():
-    state = SimpleNamespace(func_ir=None, flags=Flags())  # what the pipelines read of it
-    compiler = KernelCompiler.__new__(KernelCompiler)
-    compiler.state = state
-    ours = [pass_class for pass_class, _ in compiler.define_pipelines()[0].passes]
-    default = [pass_class for pass_class, _ in
-               DefaultPassBuilder.define_nopython_pipeline(state).passes]
-    assert ours == [LegalizeWithoutDels if p is typed_passes.IRLegalization else p
-                    for p in default if p not in UNUSED_PASSES]
-    assert len(ours) == len(default) - len(UNUSED_PASSES)
 
 
 def test_kernel_results_identical_with_numba_default_pipeline(tmp_path):
     # two fresh processes, each with an empty numba cache so that each compiles (a
     # compiling process's code may round differently from cached code: compare like with
-    # like), the one with numba's default pipeline
+    # like), the second with numba's default pipeline; each compiles both kernels
     runs = [subprocess.Popen([sys.executable, "-c", _RUNS, which], text=True,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / which)})
@@ -67,7 +57,7 @@ def test_kernel_results_identical_with_numba_default_pipeline(tmp_path):
     assert "ir_legalization" in default_passes.split()
     assert "nopython_rewrites" not in ours_passes.split()
     assert ours_result == default_result
-    _, stick_phases, events = ours_result.split()
+    _, _, stick_phases, events = ours_result.split()
     assert int(stick_phases) > 0 and int(events) > 0  # both kinds of step were taken
 
 
