@@ -305,6 +305,20 @@ def store(out, row, y):
 
 
 @_helper
+def next_trial(stats, max_steps, stop):
+    """Count one more trial step of a kernel's loop in ``stats[TRIALS]`` and return OK, or
+    return why none may be taken: TOO_MANY_STEPS once ``max_steps`` have been taken in
+    all calls, PAUSED once this call's budget ends at ``stop`` trials (the 1-D and plan
+    kernels pause and resume alike)."""
+    if stats[TRIALS] >= max_steps:
+        return TOO_MANY_STEPS
+    if stats[TRIALS] >= stop:
+        return PAUSED
+    stats[TRIALS] += 1
+    return OK
+
+
+@_helper
 def next_step(h, hh, errn, expo, grow_limit, lands):
     """The step-size controller of the embedded pairs: the step [s] to take after one of
     hh [s] with the squared error norm ``errn`` [-], hh 0.9 errn^expo, where
@@ -527,13 +541,10 @@ def integrator(method):
             out_s[iout] = s
             iout += 1
         while iout < nout:
-            if stats[TRIALS] >= max_steps:
-                stats[STATUS] = TOO_MANY_STEPS
+            status = next_trial(stats, max_steps, stop)
+            if status != OK:
+                stats[STATUS] = status
                 break
-            if stats[TRIALS] >= stop:
-                stats[STATUS] = PAUSED
-                break
-            stats[TRIALS] += 1
             t_target = t_out[iout]
             if t >= tb:  # the next piece of the ground input (t only moves forward)
                 g0, g1, ts, tb = local_ground(t, gkind, gpar, gacc)

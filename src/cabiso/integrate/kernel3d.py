@@ -80,7 +80,7 @@ from .forces3d import (
     rhs,
 )
 from .friction3d import NONE
-from .kernel import hermite_min, next_step
+from .kernel import hermite_min, next_step, next_trial
 from .layout3d import (
     A_N0,
     A_TH,
@@ -114,7 +114,6 @@ from .layout3d import (
     P_FR,
     P_GRAVITY,
     P_LENGTH,
-    PAUSED,
     PIVOT,
     PIVOT_PHASES,
     REJECTED,
@@ -124,7 +123,6 @@ from .layout3d import (
     STICK_PHASES,
     STUCK,
     TH,
-    TOO_MANY_STEPS,
     TRIALS,
     VX,
     VY,
@@ -288,13 +286,10 @@ def integrate3d(carry, t_out, gkind, gpar, gacc, p, iso, method, rtol, atol, hma
             iout += 1
         if iout >= nout:
             break
-        if stats[TRIALS] >= max_steps:
-            stats[STATUS] = TOO_MANY_STEPS
+        status = next_trial(stats, max_steps, stop)
+        if status != OK:
+            stats[STATUS] = status
             break
-        if stats[TRIALS] >= stop:
-            stats[STATUS] = PAUSED
-            break
-        stats[TRIALS] += 1
         t_target = t_out[iout]
         ground_piece(t, gkind, gpar, gacc, piece)
         tb = piece[L_BREAK]

@@ -5,11 +5,33 @@ Like :mod:`cabiso.integrate.layout` for the 1-D kernel: the compiled kernel
 around it (:mod:`cabiso.integrate.simulation3d`, :mod:`cabiso.integrate.response3d`,
 the three-component motions) read and write plain arrays whose every slot has a name
 here. The state and the carry hold per-isolator blocks, so their length depends on
-the isolator count n: the functions below give it. The Runge-Kutta pairs, their codes
-and the step outcomes are the 1-D kernel's.
+the isolator count n: the functions below give it. The Runge-Kutta pairs, their codes,
+the step outcomes, the first statistics slots and the status codes are the 1-D kernel's
+(so both kernels count and pause through :func:`cabiso.integrate.kernel.next_trial`).
 """
 
-from .layout import ACCEPT, BS3, DIP, DP5, EVENT, METHOD_ORDER, REJECT  # noqa: F401
+from . import layout
+from .layout import (  # noqa: F401 (re-exported under the plan kernel's names)
+    ACCEPT,
+    ACCEPTED,
+    BS3,
+    DIP,
+    DP5,
+    EVENT,
+    EVENT_STEPS,
+    EVENTS,
+    METHOD_ORDER,
+    NEXT_OUTPUT,
+    OK,
+    PAUSED,
+    REJECT,
+    REJECTED,
+    STATUS,
+    STEP_TOO_SMALL,
+    STICK_PHASES,
+    TOO_MANY_STEPS,
+    TRIALS,
+)
 
 # --- the state y (float64[state_size(n)]) --------------------------------------------
 #: u_x, u_y [m] (CM relative to the ground), theta [rad]; their rates [m/s], [rad/s].
@@ -81,17 +103,16 @@ FREE = 3
 FRICTIONLESS = 4
 
 # --- the statistics (int64[NSTATS]) --------------------------------------------------
-#: Accepted and rejected steps, events (a velocity reaching zero), stick phases,
-#: status, Runge-Kutta steps spent locating events, trial steps of every kind, the
-#: next output row, pivot phases, the largest Newton iteration count of the friction
-#: problems, and the implicit-explicit steps of slow phases.
-(ACCEPTED, REJECTED, EVENTS, STICK_PHASES, STATUS, EVENT_STEPS, TRIALS, NEXT_OUTPUT,
- PIVOT_PHASES, FRICTION_ITERATIONS, IMEX_STEPS) = range(11)
-NSTATS = 11
+#: The 1-D kernel's slots (accepted and rejected steps, events (a velocity reaching
+#: zero), stick phases, status, Runge-Kutta steps spent locating events, trial steps of
+#: every kind, the next output row), then pivot phases, the largest Newton iteration
+#: count of the friction problems, and the implicit-explicit steps of slow phases.
+PIVOT_PHASES, FRICTION_ITERATIONS, IMEX_STEPS = range(layout.NSTATS, layout.NSTATS + 3)
+NSTATS = IMEX_STEPS + 1
 
 #: Status codes: those of the 1-D kernel, and a friction problem (the capacity set's
 #: gauge or the release direction) that did not converge.
-OK, STEP_TOO_SMALL, TOO_MANY_STEPS, PAUSED, FRICTION_FAILED = 0, 1, 2, 3, 4
+FRICTION_FAILED = PAUSED + 1
 
 # --- the carry (float64[carry_size(n)]) ----------------------------------------------
 #: Time [s], next step [s], mode (NaN to start), the pivot isolator and the sign of the
